@@ -64,6 +64,12 @@ pub struct Summary {
     /// Every refused reset: why, and when.
     pub reset_refusals: Vec<RefusalEntry>,
     pub backend_statistics: serde_json::Map<String, serde_json::Value>,
+    /// The drive facts a log needs to turn volts into actuator force
+    /// (`drives.newton_per_volt`, `safety.voltage_limit`, `safety.geometry`),
+    /// so a live run can be identified from its log and summary alone.
+    pub newton_per_volt: [f64; 4],
+    pub voltage_limit: f64,
+    pub geometry: String,
 }
 
 impl Summary {
@@ -113,6 +119,9 @@ impl Summary {
                 })
                 .collect(),
             backend_statistics: serde_json::Map::new(),
+            newton_per_volt: [0.0; 4],
+            voltage_limit: 0.0,
+            geometry: String::new(),
         }
     }
 }
@@ -295,6 +304,9 @@ pub fn run(
     let mut summary = Summary::new(backend.name(), period, timing.summary(), &safety, rt);
     summary.stop_reason = stop_reason;
     summary.missed_deadlines = missed;
+    summary.newton_per_volt = cfg.drives.newton_per_volt;
+    summary.voltage_limit = cfg.safety.voltage_limit;
+    summary.geometry = cfg.safety.geometry.clone();
     summary.final_volts = [0.0; 4];
     if let Err(f) = final_write {
         // Recorded, not raised: the run is over and nothing else can be written.
