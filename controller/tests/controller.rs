@@ -79,7 +79,11 @@ fn overflowing_results_are_rejected_and_outputs_held() {
     }
     // By now X_a has overflowed: the controller must say so, not move.
     let out = *ctl.outputs();
-    assert!(out.status.x_a_invalid, "overflowed X_a not flagged: {:?}", out.x_a);
+    assert!(
+        out.status.x_a_invalid,
+        "overflowed X_a not flagged: {:?}",
+        out.x_a
+    );
     assert!(out.u.iter().all(|v| v.is_finite()));
 }
 

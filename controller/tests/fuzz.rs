@@ -4,27 +4,17 @@
 
 use controller::{Controller, Inputs, Params, StepError};
 
-/// xorshift64*: small, seeded, reproducible.
-struct Rng(u64);
-impl Rng {
-    fn next(&mut self) -> f64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        (self.0.wrapping_mul(0x2545_F491_4F6C_DD1D) >> 11) as f64 / (1u64 << 53) as f64
-    }
-    fn range(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * self.next()
-    }
-    fn special(&mut self, normal: f64) -> f64 {
-        match (self.next() * 40.0) as u32 {
-            0 => f64::NAN,
-            1 => f64::INFINITY,
-            2 => 0.0,
-            3 => 1e300,
-            4 => -1e-300,
-            _ => normal,
-        }
+use prng::SplitMix64 as Rng;
+
+/// A non-finite, zero or extreme value in about one draw in eight, else `normal`.
+fn special(r: &mut Rng, normal: f64) -> f64 {
+    match r.below(40) {
+        0 => f64::NAN,
+        1 => f64::INFINITY,
+        2 => 0.0,
+        3 => 1e300,
+        4 => -1e-300,
+        _ => normal,
     }
 }
 
@@ -34,24 +24,24 @@ fn random_inputs_never_panic_nor_leak_non_finite_outputs() {
         let mut p = Params::default();
         p.tunable.avoidance = avoidance;
         let mut ctl = Controller::new(p).unwrap();
-        let mut rng = Rng(0x9E37_79B9_7F4A_7C15 ^ seed);
+        let mut rng = Rng::new(0x9E37_79B9_7F4A_7C15 ^ seed);
         let (mut ok, mut rejected) = (0, 0);
         for _ in 0..4000 {
-            let near = rng.next() < 0.7;
+            let near = rng.next_f64() < 0.7;
             let pose = |r: &mut Rng| {
                 if near {
                     [
-                        r.range(-0.05, 0.05),
-                        r.range(0.7, 0.8),
-                        r.range(-0.3, 0.3),
-                        r.range(-0.7, 0.2),
+                        r.uniform(-0.05, 0.05),
+                        r.uniform(0.7, 0.8),
+                        r.uniform(-0.3, 0.3),
+                        r.uniform(-0.7, 0.2),
                     ]
                 } else {
                     [
-                        r.range(-2.0, 2.0),
-                        r.range(-1.0, 2.0),
-                        r.range(-4.0, 4.0),
-                        r.range(-4.0, 4.0),
+                        r.uniform(-2.0, 2.0),
+                        r.uniform(-1.0, 2.0),
+                        r.uniform(-4.0, 4.0),
+                        r.uniform(-4.0, 4.0),
                     ]
                 }
             };
@@ -59,24 +49,24 @@ fn random_inputs_never_panic_nor_leak_non_finite_outputs() {
                 x_r: pose(&mut rng),
                 f_r: [0.0; 4],
                 f_c: [
-                    rng.range(-50.0, 50.0),
-                    rng.range(-50.0, 50.0),
-                    rng.range(-20.0, 20.0),
-                    rng.range(-30.0, 30.0),
+                    rng.uniform(-50.0, 50.0),
+                    rng.uniform(-50.0, 50.0),
+                    rng.uniform(-20.0, 20.0),
+                    rng.uniform(-30.0, 30.0),
                 ],
                 x_c: pose(&mut rng),
                 q_c: [
-                    rng.range(0.5, 1.0),
-                    rng.range(0.5, 1.0),
-                    rng.range(0.5, 1.0),
-                    rng.range(0.4, 0.9),
+                    rng.uniform(0.5, 1.0),
+                    rng.uniform(0.5, 1.0),
+                    rng.uniform(0.5, 1.0),
+                    rng.uniform(0.4, 0.9),
                 ],
             };
-            if rng.next() < 0.1 {
-                let k = (rng.next() * 4.0) as usize;
-                inp.x_c[k] = rng.special(inp.x_c[k]);
-                inp.f_c[k] = rng.special(inp.f_c[k]);
-                inp.q_c[k] = rng.special(inp.q_c[k]);
+            if rng.next_f64() < 0.1 {
+                let k = rng.below(4) as usize;
+                inp.x_c[k] = special(&mut rng, inp.x_c[k]);
+                inp.f_c[k] = special(&mut rng, inp.f_c[k]);
+                inp.q_c[k] = special(&mut rng, inp.q_c[k]);
             }
             match ctl.step(&inp) {
                 Ok(out) => {
@@ -98,7 +88,7 @@ fn random_inputs_never_panic_nor_leak_non_finite_outputs() {
                     rejected += 1
                 }
             }
-            if rng.next() < 0.01 {
+            if rng.next_f64() < 0.01 {
                 ctl.reset();
             }
         }

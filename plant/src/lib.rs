@@ -8,7 +8,6 @@ pub mod error;
 pub mod knee_robot;
 pub mod leg;
 pub mod motion;
-pub mod prng;
 pub mod sensors;
 pub mod solve4;
 

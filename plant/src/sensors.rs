@@ -6,7 +6,7 @@ use robot::{Joints, Pose, Vector4};
 
 use crate::drive::ENCODER_RESOLUTION;
 use crate::error::PlantError;
-use crate::prng::Rng;
+use prng::Xoshiro256StarStar as Rng;
 
 /// F/T resolution of the paper's FTN-Delta sensor for (Fx, Fz, My, Mz): N, N, N m, N m.
 pub const FT_RESOLUTION: [f64; 4] = [0.065, 0.125, 0.004, 0.004];

@@ -844,19 +844,10 @@ mod tests {
         })
     }
 
-    /// SplitMix64 (a seeded sample of states).
-    fn next(s: &mut u64) -> f64 {
-        *s = s.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = *s;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
-    }
-
     #[test]
     fn closed_form_equals_the_ad_formulation() {
-        let mut seed = 7;
-        let mut u = |lo: f64, hi: f64| lo + (hi - lo) * next(&mut seed);
+        let mut rng = prng::SplitMix64::new(7);
+        let mut u = |lo: f64, hi: f64| rng.uniform(lo, hi);
         for robot in [Robot::paper(), Robot::earlier()] {
             let model = robot.dynamics_model();
             for _ in 0..500 {
@@ -934,8 +925,8 @@ mod tests {
             }
             adj
         }
-        let mut seed = 11;
-        let mut u = |lo: f64, hi: f64| lo + (hi - lo) * next(&mut seed);
+        let mut rng = prng::SplitMix64::new(11);
+        let mut u = |lo: f64, hi: f64| rng.uniform(lo, hi);
         let robot = Robot::paper();
         for _ in 0..300 {
             let x = Pose::new(u(-0.1, 0.1), u(0.6, 0.9), u(-0.5, 0.5), u(-0.8, 0.8));

@@ -30,7 +30,7 @@ fn random_real(r: &mut Rng) -> f64 {
         1 => f64::INFINITY,
         2 => -1e300,
         3 => 1e-300,
-        _ => (r.unit() - 0.5) * 4.0,
+        _ => (r.next_f64() - 0.5) * 4.0,
     }
 }
 
@@ -43,7 +43,7 @@ fn random_fmi2_sequences_never_crash() {
     let guid = cstr(&SampledLag::description().guid());
     let mut cap = Box::<Captured>::default();
     let cb = Box::new(fmi2_callbacks(&mut cap));
-    let mut r = Rng(0x9e37_79b9_7f4a_7c15);
+    let mut r = Rng::new(0x9e37_79b9_7f4a_7c15);
     let mut handles: Vec<*mut c_void> = Vec::new();
     let mut times = vec![0.0f64; 0];
     let mut states: Vec<*mut c_void> = Vec::new();
@@ -83,7 +83,7 @@ fn random_fmi2_sequences_never_crash() {
                     let h = if r.below(5) == 0 {
                         random_real(&mut r)
                     } else {
-                        0.001 + r.unit() * 0.05
+                        0.001 + r.next_f64() * 0.05
                     };
                     let tt = if r.below(6) == 0 {
                         random_real(&mut r)
@@ -101,12 +101,12 @@ fn random_fmi2_sequences_never_crash() {
                     let mut x = 0.0;
                     fmi2GetReal(c, &vr, 1, &mut x)
                 }
-                8 => fmi2SetInteger(c, &vr, 1, &(r.next() as c_int)),
+                8 => fmi2SetInteger(c, &vr, 1, &(r.next_u64() as c_int)),
                 9 => {
                     let mut x = 0;
                     fmi2GetInteger(c, &vr, 1, &mut x)
                 }
-                10 => fmi2SetBoolean(c, &vr, 1, &(r.next() as c_int)),
+                10 => fmi2SetBoolean(c, &vr, 1, &(r.next_u64() as c_int)),
                 11 => {
                     let mut x = 0;
                     fmi2GetBoolean(c, &vr, 1, &mut x)
@@ -183,7 +183,7 @@ fn random_fmi3_sequences_never_crash() {
     let token = cstr(&SampledLag::description().guid());
     let mut cap = Box::<Captured>::default();
     let env = &mut *cap as *mut Captured as *mut c_void;
-    let mut r = Rng(0x1234_5678_9abc_def1);
+    let mut r = Rng::new(0x1234_5678_9abc_def1);
     let mut handles: Vec<*mut c_void> = Vec::new();
     for _ in 0..40_000 {
         if handles.is_empty() || r.below(60) == 0 {
@@ -241,7 +241,7 @@ fn random_fmi3_sequences_never_crash() {
                     let h = if r.below(5) == 0 {
                         random_real(&mut r)
                     } else {
-                        0.004 + r.unit() * 0.03
+                        0.004 + r.next_f64() * 0.03
                     };
                     let (mut a, mut b, mut c, mut d) = (0u8, 0u8, 0u8, 0.0);
                     fmi3DoStep(i, t0, h, false, &mut a, &mut b, &mut c, &mut d)
@@ -257,7 +257,7 @@ fn random_fmi3_sequences_never_crash() {
                 6 => fmi3GetFloat64(i, vrs.as_ptr(), n, buf.as_mut_ptr() as *mut f64, nv),
                 7 => fmi3GetInt32(i, vrs.as_ptr(), n, buf.as_mut_ptr() as *mut i32, nv),
                 8 => {
-                    let b = [r.next() as u8, r.next() as u8, r.next() as u8];
+                    let b = [r.next_u64() as u8, r.next_u64() as u8, r.next_u64() as u8];
                     fmi3SetBoolean(i, vrs.as_ptr(), n, b.as_ptr(), nv)
                 }
                 9 => fmi3GetUInt16(i, vrs.as_ptr(), n, buf.as_mut_ptr() as *mut c_void, nv),

@@ -124,7 +124,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
 /// time of `repeat` runs. Target: 60 s in under 0.3 s.
 fn knee(ssp: &Path, repeat: usize) -> Result<(), Box<dyn std::error::Error>> {
     if !ssp.is_file() {
-        println!("knee_rotation: {} missing, run `cargo xtask dist` first", ssp.display());
+        println!(
+            "knee_rotation: {} missing, run `cargo xtask dist` first",
+            ssp.display()
+        );
         return Ok(());
     }
     let sys = SystemSpec::open(ssp)?;

@@ -5,7 +5,6 @@
 //! job arrays and their merge; the loss-of-control map.
 
 pub mod map;
-pub mod prng;
 pub mod spec;
 
 use std::path::{Path, PathBuf};

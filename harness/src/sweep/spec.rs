@@ -338,9 +338,8 @@ impl SweepSpec {
             g /= axis.values.len();
         }
         // The same draws for every variant of a point: the controllers see the same patient.
-        let mut rng = super::prng::SplitMix64::new(
-            self.seed ^ (point as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15),
-        );
+        let mut rng =
+            prng::SplitMix64::new(self.seed ^ (point as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15));
         for r in &self.random {
             values.push(match r.draw {
                 Draw::Uniform { min, max } => min + (max - min) * rng.next_f64(),

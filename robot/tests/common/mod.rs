@@ -1,30 +1,10 @@
-//! Shared helpers for the property tests: a small seeded PRNG and pose sampling.
+//! Shared helpers for the property tests: the seeded PRNG and pose sampling.
 #![allow(dead_code)]
 
 use robot::{Pose, Robot};
 
-/// SplitMix64: tiny, seeded, reproducible.
-pub struct Rng(u64);
-
-impl Rng {
-    pub fn new(seed: u64) -> Rng {
-        Rng(seed)
-    }
-    pub fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-    /// Uniform in [0, 1).
-    pub fn unit(&mut self) -> f64 {
-        (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64
-    }
-    pub fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * self.unit()
-    }
-}
+/// The project's seeded SplitMix64.
+pub use prng::SplitMix64 as Rng;
 
 /// A random pose inside the joint limits, on the regular side of the Type II
 /// singularity and with min Omega above `min_omega` degrees.

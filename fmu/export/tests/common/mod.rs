@@ -85,20 +85,5 @@ pub fn cstr(s: &str) -> CString {
     CString::new(s).unwrap()
 }
 
-/// A small seeded PRNG (xorshift64*), so random tests are reproducible.
-pub struct Rng(pub u64);
-
-impl Rng {
-    pub fn next(&mut self) -> u64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        self.0.wrapping_mul(0x2545_f491_4f6c_dd1d)
-    }
-    pub fn below(&mut self, n: u64) -> u64 {
-        self.next() % n
-    }
-    pub fn unit(&mut self) -> f64 {
-        (self.next() >> 11) as f64 / (1u64 << 53) as f64
-    }
-}
+/// The project's seeded PRNG, so random tests are reproducible.
+pub use prng::SplitMix64 as Rng;
