@@ -14,6 +14,14 @@ pub enum Error {
     },
     #[error("{path}: not a valid FMU archive: {message}")]
     Archive { path: PathBuf, message: String },
+    #[error("{path}: the archive unpacks to more than {limit} bytes (the cap; FMI_IMPORT_MAX_UNPACKED_BYTES raises it)")]
+    ArchiveTooLarge { path: PathBuf, limit: u64 },
+    #[error("{path}: the archive has {entries} entries, more than the cap of {limit} (FMI_IMPORT_MAX_ENTRIES raises it)")]
+    ArchiveTooManyEntries {
+        path: PathBuf,
+        entries: usize,
+        limit: usize,
+    },
     #[error(transparent)]
     ModelDescription(#[from] ModelDescriptionError),
     #[error(
@@ -28,6 +36,8 @@ pub enum Error {
     },
     #[error("{binary}: cannot be loaded: {message}")]
     LoadLibrary { binary: PathBuf, message: String },
+    #[error("{binary}: not a loadable shared library for this platform: {message}")]
+    BadBinary { binary: PathBuf, message: String },
     #[error("{binary}: the required function {symbol} is not exported")]
     MissingSymbol {
         binary: PathBuf,

@@ -18,6 +18,8 @@
 
 pub mod archive;
 mod call;
+#[cfg(target_os = "linux")]
+mod elf;
 mod error;
 pub mod fmi2;
 pub mod fmi3;
@@ -231,7 +233,14 @@ impl Fmu {
                 binary,
             });
         }
-        // SAFETY: loading runs the library's initialisers; an FMU binary is trusted code by design.
+        #[cfg(target_os = "linux")]
+        elf::check_shared_object(&binary).map_err(|message| Error::BadBinary {
+            binary: binary.clone(),
+            message,
+        })?;
+        // SAFETY: loading runs the library's initialisers; an FMU binary is
+        // trusted code by design, and its ELF extents were checked above so a
+        // truncated file fails here instead of faulting on an unmapped page.
         let lib = unsafe { libloading::Library::new(&binary) }.map_err(|e| {
             let mut message = e.to_string();
             if message.contains("undefined symbol: _Py") || message.contains("undefined symbol: Py")

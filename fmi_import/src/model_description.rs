@@ -224,6 +224,21 @@ pub struct Variable {
     pub description: Option<String>,
     /// FMI 3 variables with `<Dimension>` children.
     pub is_array: bool,
+    /// FMI 3 `<Dimension>`s, outermost first (empty for a scalar).
+    pub dimensions: Vec<Dimension>,
+    /// FMI 3 `<Alias>`: the name of the variable this one is an alias of (same
+    /// value reference, type and causality; its own name and description).
+    pub alias_of: Option<String>,
+}
+
+/// The extent of one dimension of an FMI 3 array variable.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Dimension {
+    /// `<Dimension start="n"/>`.
+    Fixed(u64),
+    /// `<Dimension valueReference="vr"/>`: the size is the value of that
+    /// (structural parameter) variable.
+    Variable(u32),
 }
 
 impl Variable {
@@ -435,12 +450,6 @@ impl Parser<'_> {
             },
             None => return Err(self.invalid(root, "missing <ModelVariables>")),
         };
-        let mut seen = std::collections::HashSet::new();
-        for (v, el) in variables.iter().zip(mv_elements(root, fmi_version)) {
-            if !seen.insert(v.name.as_str()) {
-                return Err(self.invalid(el, format!("variable name \"{}\" is used twice", v.name)));
-            }
-        }
         let output_dependencies = self.output_dependencies(root, fmi_version, &variables)?;
         Ok(ModelDescription {
             output_dependencies,
@@ -467,6 +476,11 @@ impl Parser<'_> {
             return Ok(Vec::new());
         };
         let mut out = Vec::new();
+        // The first variable of each value reference (aliases come after it).
+        let mut by_vr = std::collections::HashMap::new();
+        for (i, v) in vars.iter().enumerate() {
+            by_vr.entry(v.value_reference as usize).or_insert(i);
+        }
         // FMI 2 addresses variables by 1-based index, FMI 3 by value reference.
         let resolve = |el: &Element, text: &str| -> Result<usize, ModelDescriptionError> {
             let n: usize = text
@@ -477,12 +491,9 @@ impl Parser<'_> {
                 FmiVersion::V2 => (n >= 1 && n <= vars.len())
                     .then(|| n - 1)
                     .ok_or_else(|| self.invalid(el, format!("variable index {n} out of range"))),
-                FmiVersion::V3 => vars
-                    .iter()
-                    .position(|v| v.value_reference as usize == n)
-                    .ok_or_else(|| {
-                        self.invalid(el, format!("no variable with valueReference {n}"))
-                    }),
+                FmiVersion::V3 => by_vr.get(&n).copied().ok_or_else(|| {
+                    self.invalid(el, format!("no variable with valueReference {n}"))
+                }),
             }
         };
         let unknowns: Vec<&Element> = match version {
@@ -634,6 +645,7 @@ impl Parser<'_> {
         units: &[(String, String)],
     ) -> Result<Vec<Variable>, ModelDescriptionError> {
         let mut vars = Vec::new();
+        let mut names = std::collections::HashSet::new();
         for sv in mv.children_named("ScalarVariable") {
             let type_el = sv
                 .children
@@ -643,6 +655,9 @@ impl Parser<'_> {
             let var_type = VarType::from_fmi2(&type_el.name).expect("checked above");
             let (name, value_reference, causality, variability, initial) =
                 self.common(sv, var_type, FmiVersion::V2)?;
+            if !names.insert(name.clone()) {
+                return Err(self.invalid(sv, format!("variable name \"{name}\" is used twice")));
+            }
             let declared_type = type_el.attr("declaredType").map(str::to_string);
             let unit = unit_of(type_el, declared_type.as_deref(), units);
             let start = type_el.attr("start").map(str::to_string);
@@ -661,6 +676,8 @@ impl Parser<'_> {
                 declared_type,
                 description: sv.attr("description").map(str::to_string),
                 is_array: false,
+                dimensions: Vec::new(),
+                alias_of: None,
             });
         }
         Ok(vars)
@@ -671,7 +688,8 @@ impl Parser<'_> {
         mv: &Element,
         units: &[(String, String)],
     ) -> Result<Vec<Variable>, ModelDescriptionError> {
-        let mut vars = Vec::new();
+        let mut vars: Vec<(Variable, &Element)> = Vec::new();
+        let mut by_vr = std::collections::HashMap::new();
         for el in &mv.children {
             let var_type = VarType::from_fmi3(&el.name).ok_or_else(|| {
                 self.invalid(el, format!("unknown variable element <{}>", el.name))
@@ -680,7 +698,11 @@ impl Parser<'_> {
                 self.common(el, var_type, FmiVersion::V3)?;
             let declared_type = el.attr("declaredType").map(str::to_string);
             let unit = unit_of(el, declared_type.as_deref(), units);
-            let is_array = el.child("Dimension").is_some();
+            let dimensions = el
+                .children_named("Dimension")
+                .map(|d| self.dimension(d, &name))
+                .collect::<Result<Vec<_>, _>>()?;
+            let is_array = !dimensions.is_empty();
             let start = match var_type {
                 VarType::String | VarType::Binary => el
                     .child("Start")
@@ -692,7 +714,16 @@ impl Parser<'_> {
             if let (Some(s), false) = (&start, is_array) {
                 check_start(self, el, &name, var_type, s)?;
             }
-            vars.push(Variable {
+            // FMI 3 value references are unique; aliases are <Alias> children.
+            if let Some(first) = by_vr.insert(value_reference, name.clone()) {
+                return Err(self.invalid(
+                    el,
+                    format!(
+                        "variable \"{name}\": valueReference {value_reference} is already used by \"{first}\" (FMI 3 declares aliases as <Alias> elements)"
+                    ),
+                ));
+            }
+            let base = Variable {
                 name,
                 value_reference,
                 var_type,
@@ -704,9 +735,57 @@ impl Parser<'_> {
                 declared_type,
                 description: el.attr("description").map(str::to_string),
                 is_array,
-            });
+                dimensions,
+                alias_of: None,
+            };
+            let aliases = el
+                .children_named("Alias")
+                .map(|a| {
+                    Ok((
+                        Variable {
+                            name: self.required(a, "name")?.to_string(),
+                            description: a.attr("description").map(str::to_string),
+                            alias_of: Some(base.name.clone()),
+                            ..base.clone()
+                        },
+                        a,
+                    ))
+                })
+                .collect::<Result<Vec<_>, ModelDescriptionError>>()?;
+            vars.push((base, el));
+            vars.extend(aliases);
         }
-        Ok(vars)
+        let mut names = std::collections::HashSet::new();
+        for (v, el) in &vars {
+            if !names.insert(v.name.as_str()) {
+                return Err(self.invalid(el, format!("variable name \"{}\" is used twice", v.name)));
+            }
+        }
+        Ok(vars.into_iter().map(|(v, _)| v).collect())
+    }
+
+    fn dimension(&self, d: &Element, name: &str) -> Result<Dimension, ModelDescriptionError> {
+        let parse = |attr: &str, text: &str| {
+            text.trim().parse::<u64>().map_err(|_| {
+                self.invalid(
+                    d,
+                    format!("variable \"{name}\": Dimension {attr} \"{text}\" is not an unsigned integer"),
+                )
+            })
+        };
+        match (d.attr("start"), d.attr("valueReference")) {
+            (Some(n), None) => Ok(Dimension::Fixed(parse("start", n)?)),
+            (None, Some(vr)) => {
+                let vr = parse("valueReference", vr)?;
+                u32::try_from(vr).map(Dimension::Variable).map_err(|_| {
+                    self.invalid(d, format!("variable \"{name}\": Dimension valueReference {vr} out of range"))
+                })
+            }
+            _ => Err(self.invalid(
+                d,
+                format!("variable \"{name}\": a Dimension needs exactly one of start and valueReference"),
+            )),
+        }
     }
 }
 
@@ -733,16 +812,6 @@ fn check_start(
             el,
             format!("variable \"{name}\": start \"{s}\" is not a valid {t:?}"),
         ))
-    }
-}
-
-fn mv_elements(root: &Element, version: FmiVersion) -> Vec<&Element> {
-    let Some(mv) = root.child("ModelVariables") else {
-        return Vec::new();
-    };
-    match version {
-        FmiVersion::V2 => mv.children_named("ScalarVariable").collect(),
-        FmiVersion::V3 => mv.children.iter().collect(),
     }
 }
 
@@ -826,5 +895,96 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(err.contains("used twice"), "{err}");
+    }
+
+    const FMI3_HEAD: &str = r#"<fmiModelDescription fmiVersion="3.0" modelName="M" instantiationToken="t">
+  <CoSimulation modelIdentifier="m"/>
+  <ModelVariables>
+    <Float64 name="time" valueReference="0" causality="independent"/>"#;
+
+    fn fmi3(vars: &str, structure: &str) -> String {
+        format!("{FMI3_HEAD}\n{vars}\n  </ModelVariables>\n  <ModelStructure>{structure}</ModelStructure>\n</fmiModelDescription>")
+    }
+
+    #[test]
+    fn fmi3_aliases_are_variables_of_the_same_value_reference() {
+        let xml = fmi3(
+            r#"<Float64 name="h" valueReference="1" causality="output" unit="m"><Alias name="h_ft" description="in feet"/></Float64>
+    <Float64 name="v" valueReference="2" causality="output"/>"#,
+            r#"<Output valueReference="1"/><Output valueReference="2" dependencies="1"/>"#,
+        );
+        let md = ModelDescription::parse(&xml, Path::new("m.xml")).unwrap();
+        let names: Vec<_> = md.variables.iter().map(|v| v.name.as_str()).collect();
+        assert_eq!(names, ["time", "h", "h_ft", "v"]);
+        let alias = md.variable("h_ft").unwrap();
+        assert_eq!(alias.value_reference, 1);
+        assert_eq!(alias.alias_of.as_deref(), Some("h"));
+        assert_eq!(alias.unit.as_deref(), Some("m"));
+        assert_eq!(alias.description.as_deref(), Some("in feet"));
+        // Dependencies by value reference resolve to the variable, not its alias.
+        assert_eq!(md.output_dependencies, [(1, None), (3, Some(vec![1]))]);
+    }
+
+    #[test]
+    fn fmi3_duplicate_value_references_are_refused_by_name() {
+        let xml = fmi3(
+            r#"<Float64 name="a" valueReference="5"/>
+    <Int32 name="b" valueReference="5"/>"#,
+            "",
+        );
+        let err = ModelDescription::parse(&xml, Path::new("m.xml"))
+            .unwrap_err()
+            .to_string();
+        assert!(
+            err.contains("valueReference 5") && err.contains("\"a\"") && err.contains("\"b\""),
+            "{err}"
+        );
+        let alias_clash = fmi3(
+            r#"<Float64 name="a" valueReference="5"><Alias name="t"/></Float64>"#,
+            "",
+        )
+        .replace("name=\"t\"", "name=\"time\"");
+        let err = ModelDescription::parse(&alias_clash, Path::new("m.xml")).unwrap_err();
+        assert!(err.to_string().contains("used twice"), "{err}");
+    }
+
+    #[test]
+    fn fmi3_dimensions_fixed_and_by_structural_parameter() {
+        let xml = fmi3(
+            r#"<UInt64 name="n" valueReference="1" causality="structuralParameter" variability="fixed" start="3"/>
+    <Float64 name="y" valueReference="2" causality="output"><Dimension valueReference="1"/></Float64>
+    <Float64 name="A" valueReference="3" causality="parameter" variability="fixed" start="1 2 3 4 5 6"><Dimension start="2"/><Dimension start="3"/></Float64>"#,
+            "",
+        );
+        let md = ModelDescription::parse(&xml, Path::new("m.xml")).unwrap();
+        assert_eq!(
+            md.variable("y").unwrap().dimensions,
+            [Dimension::Variable(1)]
+        );
+        let a = md.variable("A").unwrap();
+        assert!(a.is_array);
+        assert_eq!(a.dimensions, [Dimension::Fixed(2), Dimension::Fixed(3)]);
+        let bad = xml.replace("<Dimension start=\"2\"/>", "<Dimension start=\"-2\"/>");
+        let err = ModelDescription::parse(&bad, Path::new("m.xml")).unwrap_err();
+        assert!(err.to_string().contains("\"-2\""), "{err}");
+    }
+
+    #[test]
+    fn forty_thousand_variables_with_dependencies_are_read() {
+        let n = 40_000;
+        let mut vars = String::new();
+        let mut outs = String::new();
+        for i in 1..=n {
+            vars.push_str(&format!(
+                "    <Float64 name=\"x{i}\" valueReference=\"{i}\" causality=\"output\"/>\n"
+            ));
+            outs.push_str(&format!(
+                "<Output valueReference=\"{i}\" dependencies=\"{}\"/>\n",
+                n + 1 - i
+            ));
+        }
+        let md = ModelDescription::parse(&fmi3(&vars, &outs), Path::new("m.xml")).unwrap();
+        assert_eq!(md.variables.len(), n + 1);
+        assert_eq!(md.output_dependencies[0], (1, Some(vec![n])));
     }
 }

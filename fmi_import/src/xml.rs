@@ -1,8 +1,11 @@
 //! A small element tree over quick-xml.
 //!
-//! modelDescription.xml and SSP files are small (kilobytes to a few megabytes)
-//! and are read once at load time, so a tree is simpler to check than a
-//! streaming parser and the cost does not matter. Element names are stored
+//! modelDescription.xml and SSP files are read once at load time, so a tree
+//! is simpler to check than a streaming parser. They are untrusted input all
+//! the same: the reader is linear in the document's length (line numbers are
+//! counted incrementally, 40 000 variables read in well under a second) and
+//! the nesting depth is capped ([`MAX_DEPTH`]), since the tree's drop and
+//! comparison recurse and 10^5 levels would overflow the stack. Element names are stored
 //! without their namespace prefix (`ssd:Component` becomes `Component`): SSP
 //! files use several prefixes and tools choose them freely.
 
@@ -19,12 +22,26 @@ pub struct Element {
     pub line: usize,
 }
 
+/// Elements nested deeper than this are refused. modelDescription.xml needs
+/// about 6 levels and SSP files a few per nested system.
+pub const MAX_DEPTH: usize = 256;
+
 /// Why a document could not be read as XML.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("line {line}: {message}")]
-pub struct XmlError {
-    pub line: usize,
-    pub message: String,
+pub enum XmlError {
+    #[error("line {line}: {message}")]
+    Syntax { line: usize, message: String },
+    #[error("line {line}: elements nested deeper than {limit} levels")]
+    TooDeep { line: usize, limit: usize },
+}
+
+impl XmlError {
+    /// The line the error is on.
+    pub fn line(&self) -> usize {
+        match self {
+            XmlError::Syntax { line, .. } | XmlError::TooDeep { line, .. } => *line,
+        }
+    }
 }
 
 impl Element {
@@ -55,23 +72,49 @@ fn local(name: &[u8]) -> String {
     }
 }
 
-fn line_of(text: &str, pos: usize) -> usize {
-    let end = pos.min(text.len());
-    text.as_bytes()[..end]
-        .iter()
-        .filter(|&&b| b == b'\n')
-        .count()
-        + 1
+/// Line numbers of byte positions, counted from the last position asked
+/// for: the reader asks in increasing order, so a document costs one pass.
+struct Lines<'a> {
+    text: &'a [u8],
+    pos: usize,
+    line: usize,
 }
 
-fn start_element(e: &BytesStart, text: &str, pos: usize) -> Result<Element, XmlError> {
-    let line = line_of(text, pos);
+impl<'a> Lines<'a> {
+    fn new(text: &'a str) -> Lines<'a> {
+        Lines {
+            text: text.as_bytes(),
+            pos: 0,
+            line: 1,
+        }
+    }
+
+    fn at(&mut self, pos: usize) -> usize {
+        let pos = pos.min(self.text.len());
+        if pos < self.pos {
+            self.pos = 0;
+            self.line = 1;
+        }
+        self.line += self.text[self.pos..pos]
+            .iter()
+            .filter(|&&b| b == b'\n')
+            .count();
+        self.pos = pos;
+        self.line
+    }
+}
+
+fn syntax(line: usize, err: impl std::fmt::Display) -> XmlError {
+    XmlError::Syntax {
+        line,
+        message: err.to_string(),
+    }
+}
+
+fn start_element(e: &BytesStart, line: usize) -> Result<Element, XmlError> {
     let mut attributes = Vec::new();
     for a in e.attributes() {
-        let a = a.map_err(|err| XmlError {
-            line,
-            message: err.to_string(),
-        })?;
+        let a = a.map_err(|err| syntax(line, err))?;
         let key = local(a.key.as_ref());
         // Namespace declarations are not data.
         if a.key.as_ref().starts_with(b"xmlns") {
@@ -79,10 +122,7 @@ fn start_element(e: &BytesStart, text: &str, pos: usize) -> Result<Element, XmlE
         }
         let value = a
             .unescape_value()
-            .map_err(|err| XmlError {
-                line,
-                message: err.to_string(),
-            })?
+            .map_err(|err| syntax(line, err))?
             .into_owned();
         attributes.push((key, value));
     }
@@ -100,12 +140,7 @@ fn attach(stack: &mut [Element], root: &mut Option<Element>, el: Element) -> Res
     match stack.last_mut() {
         Some(parent) => parent.children.push(el),
         None if root.is_none() => *root = Some(el),
-        None => {
-            return Err(XmlError {
-                line: el.line,
-                message: "a second root element".into(),
-            })
-        }
+        None => return Err(syntax(el.line, "a second root element")),
     }
     Ok(())
 }
@@ -113,33 +148,39 @@ fn attach(stack: &mut [Element], root: &mut Option<Element>, el: Element) -> Res
 /// Parses a whole document and returns its root element.
 pub fn parse(text: &str) -> Result<Element, XmlError> {
     let mut reader = Reader::from_str(text);
+    let mut lines = Lines::new(text);
     let mut stack: Vec<Element> = Vec::new();
     let mut root: Option<Element> = None;
     loop {
         let pos = reader.buffer_position() as usize;
-        let event = reader.read_event().map_err(|err| XmlError {
-            line: line_of(text, reader.error_position() as usize),
-            message: err.to_string(),
-        })?;
+        let event = match reader.read_event() {
+            Ok(e) => e,
+            Err(err) => return Err(syntax(lines.at(reader.error_position() as usize), err)),
+        };
         match event {
-            Event::Start(e) => stack.push(start_element(&e, text, pos)?),
+            Event::Start(e) => {
+                let line = lines.at(pos);
+                if stack.len() >= MAX_DEPTH {
+                    return Err(XmlError::TooDeep {
+                        line,
+                        limit: MAX_DEPTH,
+                    });
+                }
+                stack.push(start_element(&e, line)?);
+            }
             Event::Empty(e) => {
-                let el = start_element(&e, text, pos)?;
+                let el = start_element(&e, lines.at(pos))?;
                 attach(&mut stack, &mut root, el)?;
             }
             Event::End(_) => {
-                let el = stack.pop().ok_or_else(|| XmlError {
-                    line: line_of(text, pos),
-                    message: "closing tag without opening tag".into(),
-                })?;
+                let el = stack
+                    .pop()
+                    .ok_or_else(|| syntax(lines.at(pos), "closing tag without opening tag"))?;
                 attach(&mut stack, &mut root, el)?;
             }
             Event::Text(t) => {
                 if let Some(top) = stack.last_mut() {
-                    let s = t.decode().map_err(|err| XmlError {
-                        line: line_of(text, pos),
-                        message: err.to_string(),
-                    })?;
+                    let s = t.decode().map_err(|err| syntax(lines.at(pos), err))?;
                     top.text.push_str(&s);
                 }
             }
@@ -153,15 +194,12 @@ pub fn parse(text: &str) -> Result<Element, XmlError> {
         }
     }
     if let Some(open) = stack.last() {
-        return Err(XmlError {
-            line: open.line,
-            message: format!("element <{}> is not closed", open.name),
-        });
+        return Err(syntax(
+            open.line,
+            format!("element <{}> is not closed", open.name),
+        ));
     }
-    root.ok_or(XmlError {
-        line: 1,
-        message: "no root element".into(),
-    })
+    root.ok_or_else(|| syntax(1, "no root element"))
 }
 
 #[cfg(test)]
@@ -182,6 +220,28 @@ mod tests {
     #[test]
     fn unclosed_element_is_an_error_with_line() {
         let err = parse("<a>\n<b>\n</a>").unwrap_err();
-        assert!(err.line >= 2, "{err}");
+        assert!(err.line() >= 2, "{err}");
+    }
+
+    #[test]
+    fn deep_nesting_is_refused_by_name_not_by_stack_overflow() {
+        let n = 200_000;
+        let doc = format!("{}{}", "<a>".repeat(n), "</a>".repeat(n));
+        let err = parse(&doc).unwrap_err();
+        assert_eq!(
+            err,
+            XmlError::TooDeep {
+                line: 1,
+                limit: MAX_DEPTH
+            }
+        );
+        let ok = format!("{}{}", "<a>".repeat(MAX_DEPTH), "</a>".repeat(MAX_DEPTH));
+        parse(&ok).unwrap();
+    }
+
+    #[test]
+    fn line_numbers_are_right_after_many_elements() {
+        let doc = format!("<r>\n{}<bad x=\"1\" x=\"2\"/></r>", "<v/>\n".repeat(5000));
+        assert_eq!(parse(&doc).unwrap_err().line(), 5002);
     }
 }

@@ -344,6 +344,23 @@ fn missing_binary_names_the_binary_and_platform() {
 }
 
 #[test]
+fn truncated_binary_is_refused_before_loading_not_by_sigbus() {
+    let dir = unpacked_copy("CFeedthrough2", "cutbin");
+    let so = dir.join("binaries/linux64/CFeedthrough2.so");
+    let bytes = std::fs::read(&so).unwrap();
+    std::fs::write(&so, &bytes[..bytes.len() * 2 / 3]).unwrap();
+    let fmu = Fmu::open(&dir).unwrap();
+    let err = fmu
+        .instantiate("x", &InstanceOptions::default())
+        .unwrap_err();
+    assert!(
+        matches!(&err, Error::BadBinary { binary, message } if binary == &so && message.contains("truncated")),
+        "{err}"
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
 fn malformed_model_description_names_file_and_line() {
     let dir = unpacked_copy("CFeedthrough2", "badxml");
     let md = dir.join("modelDescription.xml");

@@ -34,6 +34,8 @@ enum Command {
     Report(cli::report::Args),
     /// Many in-process runs over parameter grids / seeded samples, in parallel, sharded, merged.
     Sweep(cli::sweep::Args),
+    /// The cache of unpacked FMUs and SSP systems: `cache clean`.
+    Cache(cli::cache::Args),
 }
 
 fn main() -> ExitCode {
@@ -45,6 +47,7 @@ fn main() -> ExitCode {
         Command::Experiment(args) => cli::experiment::run(args),
         Command::Report(args) => cli::report::run(args),
         Command::Sweep(args) => cli::sweep::run(args),
+        Command::Cache(args) => cli::cache::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

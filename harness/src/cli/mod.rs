@@ -1,5 +1,6 @@
 //! One module per `harness` subcommand.
 
+pub mod cache;
 pub mod experiment;
 pub mod info;
 pub mod kinematics;
