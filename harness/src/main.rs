@@ -25,9 +25,9 @@ enum Command {
     /// Robot kinematics: ik, fk, omega, gravity, map.
     Kinematics(cli::kinematics::Args),
     /// Variables of an FMU or the components and connections of an SSP system.
-    Info(cli::info::Args),
+    Info(cosim::cli::info::Args),
     /// Simulate an SSP system or a single FMU and write the results as CSV.
-    Run(cli::run::Args),
+    Run(cosim::cli::run::Args),
     /// The paper's experiment (knee-rotation): conventional vs complemented controller, report and figures.
     Experiment(cli::experiment::Args),
     /// Report (report.json, report.md, Figures 9-13) from recorded runs.
@@ -42,8 +42,8 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Kinematics(args) => cli::kinematics::run(args),
-        Command::Info(args) => cli::info::run(args),
-        Command::Run(args) => cli::run::run(args),
+        Command::Info(args) => cosim::cli::info::run(args),
+        Command::Run(args) => cosim::cli::run::run(args, "harness"),
         Command::Experiment(args) => cli::experiment::run(args),
         Command::Report(args) => cli::report::run(args),
         Command::Sweep(args) => cli::sweep::run(args),

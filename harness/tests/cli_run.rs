@@ -1,5 +1,6 @@
 //! The `harness info` and `harness run` command lines.
 
+#[path = "../../cosim/tests/common/mod.rs"]
 mod common;
 
 use std::path::Path;

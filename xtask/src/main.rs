@@ -8,7 +8,7 @@
 //!   `dist/fmi2/NAME.fmu` (`binaries/linux64/NAME.so`) and
 //!   `dist/fmi3/NAME.fmu` (`binaries/x86_64-linux/NAME.so`), each with its
 //!   modelDescription.xml and `documentation/index.html`, then
-//!   `dist/systems/knee_rotation.ssp` (the harness writes it).
+//!   `dist/systems/knee_rotation.ssp` (written by `knee_system`).
 
 mod fmus;
 mod package;
@@ -62,7 +62,10 @@ pub enum TaskError {
         source: zip::result::ZipError,
     },
     #[error("writing the system {system}: {message}")]
-    System { system: &'static str, message: String },
+    System {
+        system: &'static str,
+        message: String,
+    },
     #[error("usage: cargo xtask dist | gen-md | check-md")]
     Usage,
 }
@@ -222,9 +225,9 @@ fn dist(root: &Path) -> Result<(), TaskError> {
             println!("wrote {}", path.display());
         }
     }
-    // Systems of the packaged FMUs (SSP archives), written by the harness
+    // Systems of the packaged FMUs (SSP archives), written by knee_system
     // that runs them, so the SSP layout is defined in one place.
-    let ssp = harness::knee_system::write_knee_rotation_ssp(&out).map_err(|e| TaskError::System {
+    let ssp = knee_system::write_knee_rotation_ssp(&out).map_err(|e| TaskError::System {
         system: "knee_rotation.ssp",
         message: e.to_string(),
     })?;

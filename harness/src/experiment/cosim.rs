@@ -12,7 +12,7 @@ use fmi_import::VarType;
 
 use super::{ExperimentError, Variant, VariantRun};
 use crate::report::{self, Criteria, RunTable};
-use crate::{RunOptions, SystemSpec};
+use cosim::{RunOptions, SystemSpec};
 
 /// Runs `ssp` once with `variant` and the user's `sets`; records every
 /// number and boolean variable of every component, one row per controller cycle.
@@ -22,7 +22,7 @@ pub fn run_variant(
     sets: &[String],
     stop_time: Option<f64>,
 ) -> Result<VariantRun, ExperimentError> {
-    let err = |e: crate::HarnessError| ExperimentError::Cosim(e.to_string());
+    let err = |e: cosim::CosimError| ExperimentError::Cosim(e.to_string());
     let mut sys = SystemSpec::open(ssp).map_err(err)?;
     for s in variant.sets() {
         sys.set_from_text(s).map_err(err)?;
@@ -33,7 +33,7 @@ pub fn run_variant(
         }
     }
     let mut opts = RunOptions::for_system(&sys);
-    opts.algorithm = crate::Algorithm::GaussSeidel;
+    opts.algorithm = cosim::Algorithm::GaussSeidel;
     if let Some(t) = stop_time {
         opts.stop_time = t;
     }
@@ -67,7 +67,7 @@ pub fn run_variant(
         .unwrap_or(opts.step);
     opts.record_every = ((ctl_step / opts.step).round() as u64).max(1);
     let started = Instant::now();
-    let (results, failure) = match crate::simulate(&sys, opts, &mut |_| {}) {
+    let (results, failure) = match cosim::simulate(&sys, opts, &mut |_| {}) {
         Ok(s) => (s.results, None),
         Err(f) => {
             let t = f.results.time().last().unwrap_or(0.0);

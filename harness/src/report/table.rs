@@ -147,7 +147,7 @@ impl RunTable {
                 if j > 0 {
                     buf.push(',');
                 }
-                crate::results::push_number(&mut buf, col[r]);
+                cosim::results::push_number(&mut buf, col[r]);
             }
             buf.push('\n');
             w.write_all(buf.as_bytes()).map_err(io)?;

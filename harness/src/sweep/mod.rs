@@ -106,7 +106,7 @@ pub fn header(spec: &SweepSpec) -> String {
 fn num(v: f64) -> String {
     let mut s = String::new();
     // `+ 0.0` turns -0 (an empty float sum) into 0.
-    crate::results::push_number(&mut s, v + 0.0);
+    cosim::results::push_number(&mut s, v + 0.0);
     s
 }
 

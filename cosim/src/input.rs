@@ -8,7 +8,7 @@ use std::path::{Path, PathBuf};
 
 use fmi_import::{Causality, Value, VarType, Variability};
 
-use crate::error::{HarnessError, Result};
+use crate::error::{CosimError, Result};
 use crate::system::SystemSpec;
 
 #[derive(Debug, Clone)]
@@ -30,7 +30,7 @@ pub struct InputTable {
 
 impl InputTable {
     pub fn load(path: &Path, sys: &SystemSpec) -> Result<InputTable> {
-        let err = |message: String| HarnessError::Input {
+        let err = |message: String| CosimError::Input {
             input: path.to_path_buf(),
             message,
         };

@@ -5,16 +5,21 @@
 //! `<ssd:Connection>`s with an optional `<ssc:LinearTransformation>`, and
 //! `<ssd:DefaultExperiment>`. Not supported, and refused with an error naming
 //! the element: nested systems, connections to system connectors, parameter
-//! mappings. A harness annotation may give a component its own step:
+//! mappings. An annotation may give a component its own step:
 //! `<ssc:Annotation type="org.kneerehab.harness"><ComponentStep component="controller" stepSize="0.01"/></ssc:Annotation>`.
 
 use std::path::{Path, PathBuf};
 
 use fmi_import::xml::{self, Element};
 
-use crate::error::{HarnessError, Result};
+use crate::error::{CosimError, Result};
 
-/// The annotation type under which the harness reads component steps.
+pub mod write;
+
+pub use write::{ComponentDecl, Link, SystemDescription};
+
+/// The annotation type under which per-component steps are read and written
+/// (the value is kept for the archives already written with it).
 pub const HARNESS_ANNOTATION: &str = "org.kneerehab.harness";
 
 /// A parameter value as SSV writes it.
@@ -84,7 +89,7 @@ pub struct Ssd {
 /// Loads an `.ssp` archive (unpacked once into the fmi_import cache) or an `.ssd` file.
 pub fn load(path: &Path) -> Result<Ssd> {
     if !path.exists() {
-        return Err(HarnessError::File {
+        return Err(CosimError::File {
             path: path.to_path_buf(),
             message: "no such file".into(),
         });
@@ -99,7 +104,7 @@ pub fn load(path: &Path) -> Result<Ssd> {
             &fmi_import::archive::cache_root(),
             "SystemStructure.ssd",
         )
-        .map_err(|e| HarnessError::File {
+        .map_err(|e| CosimError::File {
             path: path.to_path_buf(),
             message: e.to_string(),
         })?;
@@ -107,7 +112,7 @@ pub fn load(path: &Path) -> Result<Ssd> {
     } else {
         path.to_path_buf()
     };
-    let text = std::fs::read_to_string(&file).map_err(|e| HarnessError::File {
+    let text = std::fs::read_to_string(&file).map_err(|e| CosimError::File {
         path: file.clone(),
         message: e.to_string(),
     })?;
@@ -121,7 +126,7 @@ pub fn load(path: &Path) -> Result<Ssd> {
 
 /// Parses SSD text. `shown` names the file in errors, `base` resolves relative sources.
 pub fn parse(text: &str, shown: &Path, base: &Path, origin: &Path) -> Result<Ssd> {
-    let root = xml::parse(text).map_err(|source| HarnessError::Xml {
+    let root = xml::parse(text).map_err(|source| CosimError::Xml {
         file: shown.to_path_buf(),
         source,
     })?;
@@ -135,8 +140,8 @@ struct Parser<'a> {
 }
 
 impl Parser<'_> {
-    fn err(&self, el: &Element, message: impl Into<String>) -> HarnessError {
-        HarnessError::Ssp {
+    fn err(&self, el: &Element, message: impl Into<String>) -> CosimError {
+        CosimError::Ssp {
             file: self.file.to_path_buf(),
             line: el.line,
             message: format!("<{}>: {}", el.name, message.into()),
@@ -230,7 +235,7 @@ impl Parser<'_> {
         let mut names = std::collections::HashSet::new();
         for c in &components {
             if !names.insert(c.name.as_str()) {
-                return Err(HarnessError::Ssp {
+                return Err(CosimError::Ssp {
                     file: self.file.to_path_buf(),
                     line: c.line,
                     message: format!("component name \"{}\" is used twice", c.name),
@@ -327,7 +332,7 @@ impl Parser<'_> {
         let prefix = pb.attr("prefix").unwrap_or("");
         if let Some(src) = pb.attr("source") {
             let path = self.resolve(src);
-            let text = std::fs::read_to_string(&path).map_err(|e| HarnessError::File {
+            let text = std::fs::read_to_string(&path).map_err(|e| CosimError::File {
                 path: path.clone(),
                 message: format!(
                     "parameter values (line {} of {}): {e}",
@@ -335,7 +340,7 @@ impl Parser<'_> {
                     self.file.display()
                 ),
             })?;
-            let root = xml::parse(&text).map_err(|source| HarnessError::Xml {
+            let root = xml::parse(&text).map_err(|source| CosimError::Xml {
                 file: path.clone(),
                 source,
             })?;
@@ -529,6 +534,6 @@ mod tests {
             Path::new("x.ssd"),
         )
         .unwrap_err();
-        assert!(matches!(err, HarnessError::Xml { .. }));
+        assert!(matches!(err, CosimError::Xml { .. }));
     }
 }

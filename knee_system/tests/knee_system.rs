@@ -1,10 +1,10 @@
 //! The knee-rotation SSP from the project's FMUs in dist/fmi2 (run
-//! `cargo xtask dist` first; then `cargo test -p harness --test knee_system -- --ignored`).
+//! `cargo xtask dist` first; then `cargo test -p knee_system --test knee_system -- --ignored`).
 
 use std::path::Path;
 
-use harness::knee_system::write_knee_rotation_ssp;
-use harness::{simulate, Algorithm, RunOptions, SystemSpec};
+use cosim::{simulate, Algorithm, RunOptions, SystemSpec};
+use knee_system::write_knee_rotation_ssp;
 
 #[test]
 #[ignore = "needs dist/fmi2/{AdmittanceController,KneeRobot,PatientLeg}.fmu from `cargo xtask dist`"]

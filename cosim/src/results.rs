@@ -3,7 +3,7 @@
 use std::io::Write;
 use std::path::Path;
 
-use crate::error::{HarnessError, Result};
+use crate::error::{CosimError, Result};
 
 /// Rows of `time` plus one value per column, stored flat.
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -58,7 +58,7 @@ impl Results {
     }
 
     pub fn write_csv(&self, path: &Path) -> Result<()> {
-        let io = |e: std::io::Error| HarnessError::File {
+        let io = |e: std::io::Error| CosimError::File {
             path: path.to_path_buf(),
             message: e.to_string(),
         };

@@ -3,7 +3,7 @@
 use std::path::PathBuf;
 
 #[derive(Debug, thiserror::Error)]
-pub enum HarnessError {
+pub enum CosimError {
     #[error("{path}: {message}")]
     File { path: PathBuf, message: String },
     #[error("{file}: malformed XML at {source}")]
@@ -57,4 +57,4 @@ pub enum HarnessError {
     Usage(String),
 }
 
-pub type Result<T> = std::result::Result<T, HarnessError>;
+pub type Result<T> = std::result::Result<T, CosimError>;

@@ -1,10 +1,10 @@
-//! `harness info FILE.fmu|SYSTEM.ssp`: what an FMU or a system holds, like `fmpy info`.
+//! `info FILE.fmu|SYSTEM.ssp`: what an FMU or a system holds, like `fmpy info`.
 
 use std::fmt::Write as _;
 use std::path::PathBuf;
 
+use crate::SystemSpec;
 use fmi_import::{FmiVersion, Fmu};
-use harness::SystemSpec;
 
 #[derive(clap::Args)]
 pub struct Args {

@@ -6,7 +6,7 @@ use std::sync::Arc;
 
 use fmi_import::{Causality, Fmu, Value, VarType, Variable};
 
-use crate::error::{HarnessError, Result};
+use crate::error::{CosimError, Result};
 use crate::ssp::{self, ParameterValue};
 
 /// One component: a named instance of an FMU.
@@ -74,7 +74,7 @@ impl SystemSpec {
         {
             Some("fmu") => SystemSpec::from_fmu(path),
             Some("ssp") | Some("ssd") => SystemSpec::from_ssd(&ssp::load(path)?),
-            _ => Err(HarnessError::File {
+            _ => Err(CosimError::File {
                 path: path.to_path_buf(),
                 message: "expected a .fmu, .ssp or .ssd file".into(),
             }),
@@ -83,7 +83,7 @@ impl SystemSpec {
 
     /// A system of one FMU, named after its model.
     pub fn from_fmu(path: &Path) -> Result<SystemSpec> {
-        let fmu = Fmu::open(path).map_err(|source| HarnessError::Fmu {
+        let fmu = Fmu::open(path).map_err(|source| CosimError::Fmu {
             component: file_stem(path),
             file: path.to_path_buf(),
             source: Box::new(source),
@@ -113,7 +113,7 @@ impl SystemSpec {
     pub fn from_ssd(ssd: &ssp::Ssd) -> Result<SystemSpec> {
         let mut components = Vec::new();
         for c in &ssd.components {
-            let fmu = Fmu::open(&c.source_path).map_err(|source| HarnessError::Fmu {
+            let fmu = Fmu::open(&c.source_path).map_err(|source| CosimError::Fmu {
                 component: c.name.clone(),
                 file: c.source_path.clone(),
                 source: Box::new(source),
@@ -165,7 +165,7 @@ impl SystemSpec {
         for (name, step) in &ssd.component_steps {
             let idx = sys
                 .component_index(name)
-                .ok_or_else(|| HarnessError::Component {
+                .ok_or_else(|| CosimError::Component {
                     component: name.clone(),
                     message: "a ComponentStep annotation names no component of the system".into(),
                 })?;
@@ -179,20 +179,18 @@ impl SystemSpec {
     }
 
     fn lookup(&self, comp: &str, var: &str, file: &Path, line: usize) -> Result<(usize, usize)> {
-        let ci = self
-            .component_index(comp)
-            .ok_or_else(|| HarnessError::Ssp {
-                file: file.to_path_buf(),
-                line,
-                message: format!(
-                    "connection names component \"{comp}\", which the system does not have"
-                ),
-            })?;
+        let ci = self.component_index(comp).ok_or_else(|| CosimError::Ssp {
+            file: file.to_path_buf(),
+            line,
+            message: format!(
+                "connection names component \"{comp}\", which the system does not have"
+            ),
+        })?;
         let vi = self.components[ci]
             .variables()
             .iter()
             .position(|v| v.name == var)
-            .ok_or_else(|| HarnessError::Variable {
+            .ok_or_else(|| CosimError::Variable {
                 component: comp.to_string(),
                 variable: var.to_string(),
                 message: format!(
@@ -215,7 +213,7 @@ impl SystemSpec {
     ) -> Result<()> {
         let (src_c, dst_c) = (&self.components[from.0], &self.components[to.0]);
         let (src, dst) = (&src_c.variables()[from.1], &dst_c.variables()[to.1]);
-        let var_err = |c: &ComponentSpec, v: &Variable, message: String| HarnessError::Variable {
+        let var_err = |c: &ComponentSpec, v: &Variable, message: String| CosimError::Variable {
             component: c.name.clone(),
             variable: v.name.clone(),
             message,
@@ -293,12 +291,12 @@ impl SystemSpec {
         } else {
             // Component names cannot contain '.', variable names can (FMI structured names).
             let (comp, var) = qualified.split_once('.').ok_or_else(|| {
-                HarnessError::Usage(format!(
+                CosimError::Usage(format!(
                     "\"{qualified}\" is not of the form component.variable"
                 ))
             })?;
             let ci = self.component_index(comp).ok_or_else(|| {
-                HarnessError::Usage(format!(
+                CosimError::Usage(format!(
                     "\"{qualified}\": the system has no component \"{comp}\""
                 ))
             })?;
@@ -309,7 +307,7 @@ impl SystemSpec {
             .variables()
             .iter()
             .position(|v| v.name == var)
-            .ok_or_else(|| HarnessError::Variable {
+            .ok_or_else(|| CosimError::Variable {
                 component: c.name.clone(),
                 variable: var.to_string(),
                 message: format!("no such variable in {}", c.fmu.path.display()),
@@ -320,14 +318,14 @@ impl SystemSpec {
     /// Applies `comp.var=value` (as `--set` gives it).
     pub fn set_from_text(&mut self, assignment: &str) -> Result<()> {
         let (lhs, rhs) = assignment.split_once('=').ok_or_else(|| {
-            HarnessError::Usage(format!(
+            CosimError::Usage(format!(
                 "--set \"{assignment}\": expected component.variable=value"
             ))
         })?;
         let (ci, vi) = self.resolve(lhs.trim())?;
         let comp = &mut self.components[ci];
         let var = &comp.variables()[vi];
-        let value = Value::parse(var.var_type, rhs).ok_or_else(|| HarnessError::Variable {
+        let value = Value::parse(var.var_type, rhs).ok_or_else(|| CosimError::Variable {
             component: comp.name.clone(),
             variable: var.name.clone(),
             message: format!("\"{rhs}\" is not a valid {:?} value", var.var_type),
@@ -350,7 +348,7 @@ impl SystemSpec {
 impl ComponentSpec {
     /// Binds a start/parameter value, checking the variable can take it.
     pub fn bind(&mut self, name: &str, value: Value, origin: &str) -> Result<()> {
-        let err = |message: String| HarnessError::Variable {
+        let err = |message: String| CosimError::Variable {
             component: self.name.clone(),
             variable: name.to_string(),
             message: format!("{message} ({origin})"),
@@ -398,7 +396,7 @@ fn check_connectors(spec: &ComponentSpec, c: &ssp::Component, file: &Path) -> Re
             .variables()
             .iter()
             .find(|v| v.name == con.name)
-            .ok_or_else(|| HarnessError::Variable {
+            .ok_or_else(|| CosimError::Variable {
                 component: c.name.clone(),
                 variable: con.name.clone(),
                 message: format!(
@@ -420,7 +418,7 @@ fn check_connectors(spec: &ComponentSpec, c: &ssp::Component, file: &Path) -> Re
             _ => true,
         };
         if !kind_ok {
-            return Err(HarnessError::Variable {
+            return Err(CosimError::Variable {
                 component: c.name.clone(),
                 variable: con.name.clone(),
                 message: format!(
@@ -440,7 +438,7 @@ fn check_connectors(spec: &ComponentSpec, c: &ssp::Component, file: &Path) -> Re
                 t.as_str()
             };
             if class != t_class {
-                return Err(HarnessError::Variable {
+                return Err(CosimError::Variable {
                     component: c.name.clone(),
                     variable: con.name.clone(),
                     message: format!(

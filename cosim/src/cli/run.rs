@@ -1,12 +1,12 @@
-//! `harness run SYSTEM.ssp|FILE.fmu`: simulate, write the CSV, summarise on stderr.
+//! `run SYSTEM.ssp|FILE.fmu`: simulate, write the CSV, summarise on stderr.
 
 use std::io::Write;
 use std::path::PathBuf;
 use std::sync::Arc;
 
+use crate::input::InputTable;
+use crate::{Algorithm, CosimError, RunOptions, SystemSpec};
 use fmi_import::{InstanceOptions, LogLevel, StderrSink};
-use harness::input::InputTable;
-use harness::{Algorithm, HarnessError, RunOptions, SystemSpec};
 
 use super::progress::Progress;
 
@@ -55,7 +55,7 @@ pub struct Args {
     pub event_mode: bool,
 }
 
-pub fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
+pub fn run(args: Args, prog: &str) -> Result<(), Box<dyn std::error::Error>> {
     let mut sys = SystemSpec::open(&args.file)?;
     for s in &args.sets {
         sys.set_from_text(s)?;
@@ -73,17 +73,17 @@ pub fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
     opts.algorithm = args.algorithm;
     for cs in &args.component_steps {
         let (comp, h) = cs.split_once('=').ok_or_else(|| {
-            HarnessError::Usage(format!(
+            CosimError::Usage(format!(
                 "--component-step \"{cs}\": expected COMPONENT=SECONDS"
             ))
         })?;
         let ci = sys.component_index(comp.trim()).ok_or_else(|| {
-            HarnessError::Usage(format!(
+            CosimError::Usage(format!(
                 "--component-step: the system has no component \"{comp}\""
             ))
         })?;
         let h: f64 = h.trim().parse().map_err(|_| {
-            HarnessError::Usage(format!(
+            CosimError::Usage(format!(
                 "--component-step \"{cs}\": \"{h}\" is not a number"
             ))
         })?;
@@ -112,13 +112,13 @@ pub fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
 
     let (start, stop) = (opts.start_time, opts.stop_time);
     let mut progress = Progress::new(start, stop);
-    let outcome = harness::simulate(&sys, opts, &mut |f| progress.update(f));
+    let outcome = crate::simulate(&sys, opts, &mut |f| progress.update(f));
     progress.finish();
     let (results, failure) = match outcome {
         Ok(summary) => {
             let rtf = summary.real_time_factor(start);
             eprintln!(
-                "harness: {} steps, {:.3} s simulated in {:.3} s wall time (real-time factor {:.1}), {} initialization passes",
+                "{prog}: {} steps, {:.3} s simulated in {:.3} s wall time (real-time factor {:.1}), {} initialization passes",
                 summary.steps,
                 summary.end_time - start,
                 summary.wall.as_secs_f64(),
@@ -126,7 +126,7 @@ pub fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
                 summary.init_iterations
             );
             if let Some((who, at)) = &summary.terminated_by {
-                eprintln!("harness: component \"{who}\" ended the simulation at t = {at} s");
+                eprintln!("{prog}: component \"{who}\" ended the simulation at t = {at} s");
             }
             (summary.results, None)
         }
@@ -145,7 +145,7 @@ pub fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
     if let Some(error) = failure {
         if let (Some(path), true) = (&args.output, results.rows() > 0) {
             eprintln!(
-                "harness: the {} rows computed before the failure are in {}",
+                "{prog}: the {} rows computed before the failure are in {}",
                 results.rows(),
                 path.display()
             );

@@ -5,12 +5,12 @@
 mod common;
 
 use common::{temp_dir, write_ssd, Comp, Conn};
-use harness::{Master, RunOptions, SystemSpec};
+use cosim::{Master, RunOptions, SystemSpec};
 
 #[global_allocator]
 static GLOBAL: alloc_count::CountingAllocator = alloc_count::CountingAllocator;
 
-fn allocations_of_run(sys: &SystemSpec, algorithm: harness::Algorithm, steps: u64) -> u64 {
+fn allocations_of_run(sys: &SystemSpec, algorithm: cosim::Algorithm, steps: u64) -> u64 {
     let mut o = RunOptions::for_system(sys);
     o.step = 1e-3;
     o.stop_time = steps as f64 * 1e-3;
@@ -42,7 +42,7 @@ fn per_step_cost_allocates_nothing() {
         1.0,
     );
     let sys = SystemSpec::open(&ssd).unwrap();
-    for algorithm in [harness::Algorithm::Jacobi, harness::Algorithm::GaussSeidel] {
+    for algorithm in [cosim::Algorithm::Jacobi, cosim::Algorithm::GaussSeidel] {
         let short = allocations_of_run(&sys, algorithm, 100);
         let long = allocations_of_run(&sys, algorithm, 1000);
         assert!(short > 0, "the counter sees the set-up allocations");

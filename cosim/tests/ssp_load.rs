@@ -3,7 +3,7 @@
 mod common;
 
 use common::{temp_dir, write_ssd, Comp, Conn};
-use harness::SystemSpec;
+use cosim::SystemSpec;
 
 fn load_err(
     tag: &str,
@@ -247,7 +247,7 @@ fn ssp_archive_with_ssv_parameter_file() {
         sys.components[0].parameters[0].1,
         fmi_import::Value::Real(2.5)
     );
-    let s = harness::simulate(&sys, harness::RunOptions::for_system(&sys), &mut |_| {}).unwrap();
+    let s = cosim::simulate(&sys, cosim::RunOptions::for_system(&sys), &mut |_| {}).unwrap();
     let y = s.results.column("ft.real_out").unwrap();
     let peak = y.iter().cloned().fold(f64::MIN, f64::max);
     assert!((peak - 2.5).abs() < 1e-12, "{peak}");

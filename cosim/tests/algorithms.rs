@@ -3,7 +3,7 @@
 mod common;
 
 use common::{temp_dir, write_ssd, Comp, Conn};
-use harness::{simulate, Algorithm, HarnessError, RunOptions, SystemSpec};
+use cosim::{simulate, Algorithm, CosimError, RunOptions, SystemSpec};
 
 /// x' = -k x split over two FMUs: an integrator (x' = u) and a gain
 /// (u = -k x through CFeedthrough2's gain_out), k = 1, x(0) = 1.
@@ -141,7 +141,7 @@ fn multi_rate_holds_the_slow_components_output_between_its_steps() {
     let mut o = RunOptions::for_system(&sys);
     o.step = 0.01;
     o.component_steps = vec![(gain, 0.025)];
-    let e = harness::Master::new(&sys, o).err().unwrap().to_string();
+    let e = cosim::Master::new(&sys, o).err().unwrap().to_string();
     assert!(
         e.contains("\"gain\"") && e.contains("integer multiple"),
         "{e}"
@@ -153,7 +153,7 @@ fn multi_rate_gauss_seidel_uses_the_slow_components_fresh_output_at_once() {
     let sys = decay_system("gs_hold");
     let gain = sys.component_index("gain").unwrap();
     let int = sys.component_index("int").unwrap();
-    let order = harness::graph::component_order(&sys);
+    let order = cosim::graph::component_order(&sys);
     assert!(order.iter().position(|&c| c == int) < order.iter().position(|&c| c == gain));
     let (u, x) = held_gain_run(&sys, Algorithm::GaussSeidel);
     // Tick 0: int steps with the initial u = -x(0) = -1, then gain reads the
@@ -208,9 +208,9 @@ fn initialization_reaches_the_fixed_point_of_an_algebraic_loop() {
     );
     // Gauss-Seidel cannot order a loop through direct feedthrough: it is reported.
     o.algorithm = Algorithm::GaussSeidel;
-    let e = harness::Master::new(&sys, o.clone()).err().unwrap();
+    let e = cosim::Master::new(&sys, o.clone()).err().unwrap();
     match &e {
-        HarnessError::AlgebraicLoop(path) => assert!(
+        CosimError::AlgebraicLoop(path) => assert!(
             path.contains("a.gain_out") && path.contains("b.real_in"),
             "{path}"
         ),
@@ -250,7 +250,7 @@ fn initial_outputs_propagate_along_a_chain_with_transformations() {
         0.1,
     );
     let sys = SystemSpec::open(&ssd).unwrap();
-    assert_eq!(harness::graph::component_order(&sys), vec![2, 1, 0]);
+    assert_eq!(cosim::graph::component_order(&sys), vec![2, 1, 0]);
     let s = simulate(&sys, RunOptions::for_system(&sys), &mut |_| {}).unwrap();
     let c = s.results.column("c.real_out").unwrap();
     assert_eq!(c[0], -2.0 * 3.0 + 0.5);
@@ -351,7 +351,7 @@ fn csv_inputs_drive_unconnected_inputs() {
     std::fs::write(&csv, "time,real_in,int_in\n0,0,1\n1,10,5\n").unwrap();
     let mut o = RunOptions::for_system(&sys);
     o.step = 0.25;
-    o.input = Some(harness::input::InputTable::load(&csv, &sys).unwrap());
+    o.input = Some(cosim::input::InputTable::load(&csv, &sys).unwrap());
     let s = simulate(&sys, o, &mut |_| {}).unwrap();
     // Continuous Real inputs are interpolated, discrete Integer inputs held.
     // Outputs recorded at t are those after the inputs applied at the previous point.
@@ -362,7 +362,7 @@ fn csv_inputs_drive_unconnected_inputs() {
     assert_eq!(i[1], 1.0);
     let bad = dir.join("bad.csv");
     std::fs::write(&bad, "time,real_out\n0,1\n").unwrap();
-    let e = harness::input::InputTable::load(&bad, &sys)
+    let e = cosim::input::InputTable::load(&bad, &sys)
         .unwrap_err()
         .to_string();
     assert!(e.contains("real_out") && e.contains("not an input"), "{e}");
@@ -427,7 +427,7 @@ fn a_shortened_last_step_is_refused_for_fixed_step_fmus() {
     let mut o = RunOptions::for_system(&sys);
     o.step = 0.1;
     o.stop_time = 0.25;
-    let e = harness::Master::new(&sys, o.clone())
+    let e = cosim::Master::new(&sys, o.clone())
         .err()
         .unwrap()
         .to_string();

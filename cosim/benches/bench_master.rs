@@ -2,8 +2,8 @@
 //! Feedthrough FMUs (the project's C test FMUs, FMI 2), 60 000 Jacobi steps
 //! of 1 ms, run three ways in one process run:
 //!
-//! 1. the harness (`Master`, recording the chain's end every step),
-//! 2. a Python master over FMPy's `FMU2Slave` classes (harness/bench/fmpy_master.py),
+//! 1. the master (`cosim::Master`, recording the chain's end every step),
+//! 2. a Python master over FMPy's `FMU2Slave` classes (cosim/bench/fmpy_master.py),
 //! 3. a plain Rust loop calling the FMUs' doStep/get/set directly through fmi_import.
 //!
 //! usage: bench_master [--steps N] [--python PATH] [--repeat R]
@@ -13,9 +13,9 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::time::Instant;
 
+use cosim::system::{ComponentSpec, SystemSpec};
+use cosim::{Algorithm, Master, RunOptions};
 use fmi_import::{Fmu, InstanceOptions};
-use harness::system::{ComponentSpec, SystemSpec};
-use harness::{Algorithm, Master, RunOptions};
 
 const H: f64 = 1e-3;
 
@@ -59,7 +59,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         sums[2] = s;
     }
     let out = Command::new(&python)
-        .arg(root.join("harness/bench/fmpy_master.py"))
+        .arg(root.join("cosim/bench/fmpy_master.py"))
         .arg(&fmus)
         .arg(steps.to_string())
         .arg(H.to_string())
@@ -82,7 +82,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
 
     println!("chain: CSource2 -> CFeedthrough2 x3, {steps} Jacobi steps of {H} s (best of {repeat} for the Rust runs, 1 Python run)");
     println!(
-        "  harness master      {:9.4} s  {:8.3} us/step",
+        "  cosim master        {:9.4} s  {:8.3} us/step",
         best[0],
         best[0] / steps as f64 * 1e6
     );
@@ -97,17 +97,17 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         best[2] / steps as f64 * 1e6
     );
     println!(
-        "  harness vs FMPy master: {:.1}x faster (target >= 20x)",
+        "  master vs FMPy master: {:.1}x faster (target >= 20x)",
         best[1] / best[0]
     );
     println!(
-        "  harness vs plain loop : {:.2}x the time (target <= 3x)",
+        "  master vs plain loop  : {:.2}x the time (target <= 3x)",
         best[0] / best[2]
     );
     let agree = (sums[0] - sums[1]).abs() <= 1e-9 * sums[0].abs().max(1.0)
         && (sums[0] - sums[2]).abs() <= 1e-9 * sums[0].abs().max(1.0);
     println!(
-        "  checksums (sum of ft3.real_out): harness {:.12} fmpy {:.12} plain {:.12} -> {}",
+        "  checksums (sum of ft3.real_out): master {:.12} fmpy {:.12} plain {:.12} -> {}",
         sums[0],
         sums[1],
         sums[2],
@@ -137,7 +137,7 @@ fn knee(ssp: &Path, repeat: usize) -> Result<(), Box<dyn std::error::Error>> {
         let opts = RunOptions::for_system(&sys);
         simulated = opts.stop_time - opts.start_time;
         let t = Instant::now();
-        harness::simulate(&sys, opts, &mut |_| {}).map_err(|f| f.error.to_string())?;
+        cosim::simulate(&sys, opts, &mut |_| {}).map_err(|f| f.error.to_string())?;
         walls.push(t.elapsed().as_secs_f64());
     }
     walls.sort_by(f64::total_cmp);

@@ -1,5 +1,8 @@
-//! Shared helpers of the harness tests: the test FMUs (built by
+//! Shared helpers of the co-simulation tests: the test FMUs (built by
 //! fmi_import's fixture helper) and systems written into temporary dirs.
+
+// Each test binary uses a different part of the helpers.
+#![allow(dead_code)]
 
 #[path = "../../../fmi_import/tests/fixtures/mod.rs"]
 pub mod fixtures;
@@ -12,7 +15,7 @@ pub fn fmu(name: &str) -> PathBuf {
 
 /// A fresh temporary directory for one test.
 pub fn temp_dir(tag: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("harness_test_{tag}_{}", std::process::id()));
+    let dir = std::env::temp_dir().join(format!("cosim_test_{tag}_{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
     dir

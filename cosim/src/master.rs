@@ -11,7 +11,7 @@ use std::time::{Duration, Instant};
 
 use fmi_import::{FmiVersion, Instance, InstanceOptions, StepEnd, Value, VarType};
 
-use crate::error::{HarnessError, Result};
+use crate::error::{CosimError, Result};
 use crate::graph;
 use crate::input::InputTable;
 use crate::results::Results;
@@ -103,7 +103,7 @@ impl RunSummary {
 /// A run that failed, with the rows it computed before the failure.
 #[derive(Debug)]
 pub struct RunFailure {
-    pub error: HarnessError,
+    pub error: CosimError,
     pub results: Results,
 }
 
@@ -225,8 +225,8 @@ impl<T: Copy> Lane<T> {
 }
 
 /// Names the component and the time of a failed FMI call.
-fn step_err(component: &str, time: f64) -> impl Fn(fmi_import::Error) -> HarnessError + '_ {
-    move |source| HarnessError::Step {
+fn step_err(component: &str, time: f64) -> impl Fn(fmi_import::Error) -> CosimError + '_ {
+    move |source| CosimError::Step {
         component: component.to_string(),
         time,
         source: Box::new(source),
@@ -254,7 +254,7 @@ struct Comp {
 }
 
 impl Comp {
-    fn fmi_err(&self, time: f64) -> impl Fn(fmi_import::Error) -> HarnessError + '_ {
+    fn fmi_err(&self, time: f64) -> impl Fn(fmi_import::Error) -> CosimError + '_ {
         step_err(&self.name, time)
     }
 
@@ -315,7 +315,7 @@ impl Comp {
                 StepEnd::EarlyReturn => {
                     let reached = out.last_successful_time;
                     if reached <= t || reached > t1 || reached.is_nan() {
-                        return Err(HarnessError::StepRefused {
+                        return Err(CosimError::StepRefused {
                             component: self.name.clone(),
                             time: t,
                             message: format!("returned early at t = {reached} which is not inside the step ({t}, {t1}]"),
@@ -327,7 +327,7 @@ impl Comp {
                     t = reached;
                 }
                 StepEnd::Discarded => {
-                    return Err(HarnessError::StepRefused {
+                    return Err(CosimError::StepRefused {
                         component: self.name.clone(),
                         time: t,
                         message: format!("discarded the step to t = {t1} (stopped at {}); the master cannot roll back", out.last_successful_time),
@@ -365,7 +365,7 @@ impl Master {
             || opts.stop_time.is_nan()
             || opts.stop_time <= opts.start_time
         {
-            return Err(HarnessError::Usage(format!(
+            return Err(CosimError::Usage(format!(
                 "need a positive step and stop time after start time (step {}, start {}, stop {})",
                 opts.step, opts.start_time, opts.stop_time
             )));
@@ -377,7 +377,7 @@ impl Master {
         for &(ci, h) in &opts.component_steps {
             let r = h / opts.step;
             if (r - r.round()).abs() > 1e-9 * r.max(1.0) || r.round() < 1.0 {
-                return Err(HarnessError::Component {
+                return Err(CosimError::Component {
                     component: sys.components[ci].name.clone(),
                     message: format!(
                         "step {h} s is not an integer multiple of the base step {} s",
@@ -394,7 +394,7 @@ impl Master {
             let variable_ok = cs.is_some_and(|cs| cs.can_handle_variable_communication_step_size);
             let ragged = ragged_end || base_ticks % ratios[ci] != 0;
             if ragged && !variable_ok {
-                return Err(HarnessError::Component {
+                return Err(CosimError::Component {
                     component: c.name.clone(),
                     message: format!(
                         "its last step would be shortened to end at the stop time {} s, but the FMU cannot \
@@ -406,7 +406,7 @@ impl Master {
         }
         if opts.algorithm == Algorithm::GaussSeidel {
             if let Some(cycle) = graph::algebraic_loop(sys) {
-                return Err(HarnessError::AlgebraicLoop(cycle.join(" -> ")));
+                return Err(CosimError::AlgebraicLoop(cycle.join(" -> ")));
             }
         }
 
@@ -419,7 +419,7 @@ impl Master {
             let inst = c
                 .fmu
                 .instantiate(&c.name, &iopts)
-                .map_err(|source| HarnessError::Fmu {
+                .map_err(|source| CosimError::Fmu {
                     component: c.name.clone(),
                     file: c.fmu.path.clone(),
                     source: Box::new(source),
@@ -445,7 +445,7 @@ impl Master {
                 let var = &c.variables()[*vi];
                 comp.inst
                     .set_value(var, value)
-                    .map_err(|source| HarnessError::Variable {
+                    .map_err(|source| CosimError::Variable {
                         component: c.name.clone(),
                         variable: var.name.clone(),
                         message: format!("setting {value} ({origin}) failed: {source}"),
@@ -548,7 +548,7 @@ impl Master {
                 || var.var_type == VarType::Boolean)
                 || var.is_array
             {
-                return Err(HarnessError::Variable {
+                return Err(CosimError::Variable {
                     component: sys.components[ci].name.clone(),
                     variable: var.name.clone(),
                     message: format!(
@@ -618,7 +618,7 @@ impl Master {
             let v = table.value_at(*j, t);
             comp.inst
                 .set_value(var, &v)
-                .map_err(|source| HarnessError::Step {
+                .map_err(|source| CosimError::Step {
                     component: comp.name.clone(),
                     time: t,
                     source: Box::new(source),
@@ -637,7 +637,7 @@ impl Master {
         for c in &mut self.comps {
             c.inst
                 .enter_initialization_mode(None, t0, stop)
-                .map_err(|source| HarnessError::Step {
+                .map_err(|source| CosimError::Step {
                     component: c.name.clone(),
                     time: t0,
                     source: Box::new(source),
@@ -682,7 +682,7 @@ impl Master {
                     .1
                     .map(|s| self.slot_name(s))
                     .unwrap_or_else(|| "a discrete variable".into());
-                return Err(HarnessError::InitializationDiverged {
+                return Err(CosimError::InitializationDiverged {
                     iterations: passes,
                     change: worst.0,
                     variable,
@@ -692,7 +692,7 @@ impl Master {
         for c in &mut self.comps {
             c.inst
                 .exit_initialization_mode()
-                .map_err(|source| HarnessError::Step {
+                .map_err(|source| CosimError::Step {
                     component: c.name.clone(),
                     time: t0,
                     source: Box::new(source),

@@ -1,0 +1,6 @@
+//! The `info` and `run` command lines, for any binary that embeds them
+//! (`harness info`, `harness run`).
+
+pub mod info;
+pub mod progress;
+pub mod run;

@@ -1,0 +1,191 @@
+//! `dist/systems/knee_rotation.ssp`: the closed loop of the paper's
+//! knee-rotation experiment as an SSP 1.0 archive of the project's FMI 2 FMUs.
+//!
+//! Components `controller` (AdmittanceController), `robot` (KneeRobot) and
+//! `leg` (PatientLeg), connected per the FMU interface spec: the robot's
+//! sensor outputs to the controller, the controller's drive voltages
+//! `u1..4` to the robot's actuator forces `tau1..4` through the servo
+//! amplifiers' gain (an SSP LinearTransformation with the controller's
+//! `forcePerVolt1..4`, so the +-9.5 V saturation acts on the plant as on the
+//! real robot), the robot's true pose and velocity to the leg, the leg's
+//! wrench to the robot. The FMUs' own defaults are the paper's parameters, so no values are
+//! bound. The controller steps at its sample time `t_s` (a component-step
+//! annotation), the plant and leg at the base step (the smallest default step).
+
+use std::path::{Path, PathBuf};
+
+use cosim::ssp::{ComponentDecl, Link, SystemDescription};
+use cosim::{CosimError, Result};
+
+pub const CONTROLLER_FMU: &str = "AdmittanceController";
+pub const ROBOT_FMU: &str = "KneeRobot";
+pub const LEG_FMU: &str = "PatientLeg";
+pub const STOP_TIME: f64 = 60.0;
+
+/// The components: (name in the system, model name of its FMU).
+pub const COMPONENTS: [(&str, &str); 3] = [
+    ("controller", CONTROLLER_FMU),
+    ("robot", ROBOT_FMU),
+    ("leg", LEG_FMU),
+];
+
+const POSE: [&str; 4] = ["x", "z", "theta", "psi"];
+const WRENCH: [&str; 4] = ["Fx", "Fz", "My", "Mz"];
+
+/// Every connection of the loop; `force_per_volt` is the drive chain's N/V
+/// gain per actuator (the controller's `forcePerVolt1..4`).
+pub fn connections(force_per_volt: [f64; 4]) -> Vec<Link> {
+    let mut c = Vec::new();
+    let mut link = |from: (&str, String), to: (&str, String), factor| {
+        c.push(Link::new((from.0, &from.1), (to.0, &to.1), factor));
+    };
+    for i in 1..=4 {
+        let q = format!("q{i}_c");
+        link(("robot", q.clone()), ("controller", q), None);
+    }
+    for p in POSE {
+        let v = format!("{p}_c");
+        link(("robot", v.clone()), ("controller", v), None);
+    }
+    for w in WRENCH {
+        let v = format!("{w}_c");
+        link(("robot", v.clone()), ("controller", v), None);
+    }
+    for (i, gain) in (1..=4).zip(force_per_volt) {
+        link(
+            ("controller", format!("u{i}")),
+            ("robot", format!("tau{i}")),
+            Some(gain),
+        );
+    }
+    for p in POSE {
+        link(("robot", p.to_string()), ("leg", p.to_string()), None);
+        let v = format!("{p}_dot");
+        link(("robot", v.clone()), ("leg", v), None);
+    }
+    for w in WRENCH {
+        let v = format!("{w}_ext");
+        link(("leg", v.clone()), ("robot", v), None);
+    }
+    c
+}
+
+/// The system: the controller stepped at `controller_step`, plant and leg
+/// at the base step, 0 to [`STOP_TIME`].
+pub fn description(controller_step: f64, force_per_volt: [f64; 4]) -> SystemDescription {
+    SystemDescription {
+        name: "knee_rotation".into(),
+        description: "Complemented admittance control of the 3UPS+RPU knee rehabilitation robot with a simulated patient".into(),
+        components: COMPONENTS
+            .iter()
+            .map(|(name, fmu)| ComponentDecl {
+                name: name.to_string(),
+                fmu_file: format!("{fmu}.fmu"),
+            })
+            .collect(),
+        links: connections(force_per_volt),
+        component_steps: vec![("controller".into(), controller_step)],
+        start_time: 0.0,
+        stop_time: STOP_TIME,
+    }
+}
+
+/// The SystemStructure.ssd text, FMUs under `resources/`.
+pub fn ssd_text(controller_step: f64, force_per_volt: [f64; 4]) -> String {
+    description(controller_step, force_per_volt).ssd_text()
+}
+
+/// Writes `<dist>/systems/knee_rotation.ssp` from `<dist>/fmi2/*.fmu`, then
+/// loads it back through the SSP checks (every connection resolved and typed).
+pub fn write_knee_rotation_ssp(dist: &Path) -> Result<PathBuf> {
+    let fmus: Vec<PathBuf> = COMPONENTS
+        .iter()
+        .map(|(_, n)| dist.join("fmi2").join(format!("{n}.fmu")))
+        .collect();
+    for f in &fmus {
+        if !f.is_file() {
+            return Err(CosimError::File {
+                path: f.clone(),
+                message: "missing (build it with `cargo xtask dist`)".into(),
+            });
+        }
+    }
+    let controller = fmi_import::Fmu::open(&fmus[0]).map_err(|source| CosimError::Fmu {
+        component: "controller".into(),
+        file: fmus[0].clone(),
+        source: Box::new(source),
+    })?;
+    let start = |name: &str| {
+        controller
+            .model_description
+            .variable(name)
+            .and_then(|v| v.start_f64())
+            .ok_or_else(|| CosimError::Variable {
+                component: "controller".into(),
+                variable: name.into(),
+                message: format!(
+                    "{} has no Real parameter {name} with a start value",
+                    fmus[0].display()
+                ),
+            })
+    };
+    let t_s = start("t_s")?;
+    let force_per_volt = [
+        start("forcePerVolt1")?,
+        start("forcePerVolt2")?,
+        start("forcePerVolt3")?,
+        start("forcePerVolt4")?,
+    ];
+    description(t_s, force_per_volt)
+        .write_archive(&dist.join("systems").join("knee_rotation.ssp"), &fmus)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_ssd_text_parses_with_every_connection() {
+        let text = ssd_text(0.01, [28.4628, 28.4628, 28.4628, 246.6779]);
+        let ssd = cosim::ssp::parse(
+            &text,
+            Path::new("knee.ssd"),
+            Path::new("/dist"),
+            Path::new("knee.ssp"),
+        )
+        .unwrap();
+        assert_eq!(
+            ssd.components
+                .iter()
+                .map(|c| c.name.as_str())
+                .collect::<Vec<_>>(),
+            ["controller", "robot", "leg"]
+        );
+        assert_eq!(ssd.connections.len(), 12 + 4 + 8 + 4);
+        assert_eq!(ssd.stop_time, Some(60.0));
+        assert_eq!(ssd.component_steps, vec![("controller".to_string(), 0.01)]);
+        // Every input has exactly one source.
+        let mut ends: Vec<_> = ssd
+            .connections
+            .iter()
+            .map(|c| (c.end_element.clone(), c.end_connector.clone()))
+            .collect();
+        ends.sort();
+        let n = ends.len();
+        ends.dedup();
+        assert_eq!(ends.len(), n);
+        // The drives: volts times the amplifier gain become actuator forces.
+        for (i, gain) in (1..=4).zip([28.4628, 28.4628, 28.4628, 246.6779]) {
+            let c = ssd
+                .connections
+                .iter()
+                .find(|c| c.end_element == "robot" && c.end_connector == format!("tau{i}"))
+                .unwrap();
+            assert_eq!(
+                (c.start_element.as_str(), c.start_connector.as_str()),
+                ("controller", format!("u{i}").as_str())
+            );
+            assert_eq!(c.factor, gain);
+        }
+    }
+}
