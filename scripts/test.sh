@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The project's one test command (also what CI runs): sets up what the tests
-# need on a fresh machine, builds the FMUs into dist/, then runs the Rust and
-# the Python (FMPy, libcosim) test suites.
+# need on a fresh machine, checks formatting, lints and docs, builds the FMUs
+# into dist/, then runs the Rust and the Python (FMPy, libcosim) test suites.
+# Tests that need dist/ fail (never skip) when it is missing.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -15,6 +16,19 @@ fi
 echo "== setting up the Python test environment (.venv)"
 bash scripts/venv.sh
 export PYTHON="$PWD/.venv/bin/python"
+
+# The quality gates come first: formatting, every lint of the workspace
+# (`[workspace.lints]` in Cargo.toml) on every target, and the API docs.
+for component in rustfmt clippy; do
+    if ! cargo "${component/rustfmt/fmt}" --version >/dev/null 2>&1; then
+        echo "== installing the $component component"
+        rustup component add "$component"
+    fi
+done
+echo "== quality gates: cargo fmt, cargo clippy, cargo doc"
+cargo fmt --all --check
+cargo clippy --workspace --all-targets -- -D warnings
+RUSTDOCFLAGS="-D warnings" cargo doc --workspace --no-deps
 
 echo "== building and packaging every FMU into dist/"
 cargo xtask dist

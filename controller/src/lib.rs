@@ -7,7 +7,7 @@
 //!   (Algorithms 1 and 2, `M_av`), producing `q_d` and `ext_pin`;
 //! - [`inner_loop`]: PD+G on the actuator lengths and the drive voltage;
 //! - [`controller`]: [`Controller::step`], one allocation-free cycle;
-//! - [`metrics`]: MAE (16), MAPE (17), AVR (18) over the avoidance periods;
+//! - [`metrics`](mod@metrics): MAE (16), MAPE (17), AVR (18) over the avoidance periods;
 //! - [`params`]: defaults (Table 1, Table A.1, the spec's gains), validation.
 //!
 //! Geometry, kinematics, Omega and gravity come from the `robot` crate.

@@ -29,7 +29,8 @@ fn non_finite_inputs_are_rejected_by_name_and_outputs_held() {
         twin.step(&good).unwrap();
     }
     let held = *ctl.outputs();
-    let cases: [(&str, fn(&mut Inputs)); 6] = [
+    type Case = (&'static str, fn(&mut Inputs));
+    let cases: [Case; 6] = [
         ("Mz_c", |i| i.f_c[3] = f64::NAN),
         ("x_r", |i| i.x_r[0] = f64::INFINITY),
         ("Fz_r", |i| i.f_r[1] = f64::NEG_INFINITY),
@@ -166,8 +167,10 @@ fn parameters_are_validated_with_their_names() {
     ));
     // A rejected tunable change leaves the old parameters in place.
     let mut ctl = Controller::new(Params::default()).unwrap();
-    let mut t = Tunable::default();
-    t.v_d = -1.0;
+    let t = Tunable {
+        v_d: -1.0,
+        ..Tunable::default()
+    };
     assert!(ctl.set_tunable(t).is_err());
     assert_eq!(ctl.params().tunable, Tunable::default());
     // First-order axes (m = 0, c > 0) are accepted.

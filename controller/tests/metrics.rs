@@ -4,6 +4,7 @@ use controller::metrics::{avoidance_periods, metrics, MetricsError, Period, RunV
 
 /// A 10-sample run with two avoidance periods:
 /// samples 2..=4 (3 samples) and 7..=8 (2 samples).
+#[allow(clippy::type_complexity)] // the columns of a RunView, as the test builds them
 fn run() -> (
     Vec<f64>,
     Vec<[f64; 4]>,

@@ -287,13 +287,11 @@ fn bad_settings_are_named() {
 #[test]
 fn co_simulation_of_the_ssp_shows_the_papers_result() {
     let ssp = Path::new(env!("CARGO_MANIFEST_DIR")).join("../dist/systems/knee_rotation.ssp");
-    if !ssp.exists() {
-        eprintln!(
-            "skipped: {} missing (run `cargo xtask dist`)",
-            ssp.display()
-        );
-        return;
-    }
+    assert!(
+        ssp.exists(),
+        "{} is missing: the test command builds it with `cargo xtask dist` before the tests",
+        ssp.display()
+    );
     let out = out_dir("cosim");
     let o = Command::new(env!("CARGO_BIN_EXE_harness"))
         .args([

@@ -212,13 +212,11 @@ fn merge_rejects_duplicates_and_gaps_and_specs_are_checked() {
 #[test]
 fn a_co_simulation_sweep_is_deterministic_too() {
     let ssp = Path::new(env!("CARGO_MANIFEST_DIR")).join("../dist/systems/knee_rotation.ssp");
-    if !ssp.exists() {
-        eprintln!(
-            "skipped: {} missing (run `cargo xtask dist`)",
-            ssp.display()
-        );
-        return;
-    }
+    assert!(
+        ssp.exists(),
+        "{} is missing: the test command builds it with `cargo xtask dist` before the tests",
+        ssp.display()
+    );
     let d = dir("cosim");
     let spec = format!(
         "name = \"cosim\"\nsystem = {:?}\nstop_time = 12.0\nvariants = [\"conventional\", \"complemented\"]\n[grid]\n\"leg.effort_scale\" = [0.6, 1.4]\n\"robot.coulomb_scale\" = [1.0, 2.0]\n",

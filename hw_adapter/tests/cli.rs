@@ -13,9 +13,15 @@ use common::{daq_lock, fake_biodaq, free_udp_port, Log};
 
 const BIN: &str = env!("CARGO_BIN_EXE_hw_adapter");
 
-fn controller_fmu() -> Option<PathBuf> {
+/// The packaged controller; the test command builds dist/ with `cargo xtask dist` first.
+fn controller_fmu() -> PathBuf {
     let p = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../dist/fmi2/AdmittanceController.fmu");
-    p.exists().then_some(p)
+    assert!(
+        p.exists(),
+        "{} is missing: run `cargo xtask dist` before these tests",
+        p.display()
+    );
+    p
 }
 
 fn config(dir: &Path, library: &str, natnet: u16, netft: u16, fmu: &Path) -> PathBuf {
@@ -50,10 +56,7 @@ fn config(dir: &Path, library: &str, natnet: u16, netft: u16, fmu: &Path) -> Pat
 
 #[test]
 fn run_ends_on_sigint_with_zero_volts_and_a_summary() {
-    let Some(fmu) = controller_fmu() else {
-        eprintln!("SKIPPED: dist/fmi2/AdmittanceController.fmu not built (run `cargo xtask dist`)");
-        return;
-    };
+    let fmu = controller_fmu();
     let _g = daq_lock();
     let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR"));
     let (np, fp) = (free_udp_port(), free_udp_port());
@@ -106,7 +109,10 @@ fn run_ends_on_sigint_with_zero_volts_and_a_summary() {
     while !log.exists() && ready.elapsed() < Duration::from_secs(30) {
         std::thread::sleep(Duration::from_millis(20));
     }
-    assert!(log.exists(), "the adapter did not start its loop within 30 s");
+    assert!(
+        log.exists(),
+        "the adapter did not start its loop within 30 s"
+    );
     std::thread::sleep(Duration::from_millis(1000));
     // SAFETY: signalling our own child.
     unsafe { libc::kill(run.id() as i32, libc::SIGINT) };
@@ -142,10 +148,7 @@ fn run_ends_on_sigint_with_zero_volts_and_a_summary() {
 
 #[test]
 fn a_missing_vendor_library_exits_nonzero_naming_the_fault() {
-    let Some(fmu) = controller_fmu() else {
-        eprintln!("SKIPPED: dist/fmi2/AdmittanceController.fmu not built (run `cargo xtask dist`)");
-        return;
-    };
+    let fmu = controller_fmu();
     let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR"));
     let np = free_udp_port();
     let cfg = config(&dir, "/nonexistent/libbiodaq.so", np, free_udp_port(), &fmu);

@@ -1,6 +1,6 @@
 //! End to end with the project's FMUs from dist/ (built by `cargo xtask
 //! dist`): the controller FMU on the loopback robot, and the sim backend.
-//! Each test skips, saying so, when the FMUs it needs are not built yet.
+//! The test command builds dist/ first; a missing FMU fails the test.
 
 mod common;
 
@@ -12,19 +12,22 @@ use hw_adapter::controller::Controller;
 use hw_adapter::fmu::FmuModel;
 use hw_adapter::runner::{self, NoHook};
 
-fn dist(name: &str) -> Option<PathBuf> {
+/// A packaged FMU; the test command builds dist/ with `cargo xtask dist` first.
+fn dist(name: &str) -> PathBuf {
     let p = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
         .join("../dist/fmi2")
         .join(name);
-    p.exists().then_some(p)
+    assert!(
+        p.exists(),
+        "{} is missing: run `cargo xtask dist` before these tests",
+        p.display()
+    );
+    p
 }
 
 #[test]
 fn controller_fmu_runs_live_on_the_loopback_robot() {
-    let Some(fmu) = dist("AdmittanceController.fmu") else {
-        eprintln!("SKIPPED: dist/fmi2/AdmittanceController.fmu not built (run `cargo xtask dist`)");
-        return;
-    };
+    let fmu = dist("AdmittanceController.fmu");
     let _g = daq_lock();
     let (rig, cfg, mut backend) = loopback_robot(RigOptions::default());
     let model = FmuModel::open(&fmu, "controller").unwrap();
@@ -87,14 +90,13 @@ fn controller_fmu_runs_live_on_the_loopback_robot() {
 
 #[test]
 fn sim_backend_runs_the_three_fmus_in_real_time() {
-    let (Some(_), Some(_), Some(_)) = (
-        dist("AdmittanceController.fmu"),
-        dist("KneeRobot.fmu"),
-        dist("PatientLeg.fmu"),
-    ) else {
-        eprintln!("SKIPPED: dist/fmi2 lacks AdmittanceController, KneeRobot or PatientLeg .fmu (run `cargo xtask dist`)");
-        return;
-    };
+    for name in [
+        "AdmittanceController.fmu",
+        "KneeRobot.fmu",
+        "PatientLeg.fmu",
+    ] {
+        dist(name);
+    }
     let cfg = Config::from_file(&PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("config/sim.toml"))
         .unwrap();
     let log = scratch("sim-e2e.csv");

@@ -94,29 +94,16 @@ fn natnet_multicast_on_loopback() {
         scene(),
     ) {
         Ok(s) => s,
-        Err(e) => {
-            eprintln!("SKIPPED: cannot send multicast on loopback here: {e}");
-            return;
-        }
+        Err(e) => panic!("cannot send multicast on loopback (the test needs it): {e}"),
     };
     let mut cfg = natnet_cfg(srv.command_addr.port(), "4.1");
     cfg.multicast = true;
     cfg.data_port = data_port;
     let mut c = match NatNetClient::connect(&cfg) {
         Ok(c) => c,
-        Err(e) => {
-            eprintln!("SKIPPED: cannot join a multicast group on loopback here: {e}");
-            return;
-        }
+        Err(e) => panic!("cannot join a multicast group on loopback (the test needs it): {e}"),
     };
     let r = poll_until(|| c.poll(Instant::now()), |r| r.is_ok());
-    if !r.is_ok() && c.frames_received == 0 {
-        eprintln!(
-            "SKIPPED: no multicast route on 127.0.0.1 in this sandbox ({:?})",
-            r.fault
-        );
-        return;
-    }
     assert!(r.is_ok(), "{:?}", r.fault);
     assert!((r.value[3] - X[3]).abs() < 1e-5);
 }

@@ -94,6 +94,7 @@ impl Sub for Dual4 {
 impl Mul for Dual4 {
     type Output = Dual4;
     #[inline(always)]
+    #[allow(clippy::suspicious_arithmetic_impl)] // the product rule has a sum
     fn mul(self, o: Dual4) -> Dual4 {
         let (a, b) = (self.v, o.v);
         Dual4 {

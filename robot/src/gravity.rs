@@ -147,9 +147,7 @@ impl Robot {
         f[9] = st.rot[3][2][0];
         f[10] = st.rot[3][2][2];
         f[11] = Dual4::var(xa[1], 1);
-        for i in 0..3 {
-            f[12 + i] = st.rot[4][2][i];
-        }
+        f[12..15].copy_from_slice(&st.rot[4][2]);
         Ok((f.map(|v| v.v), f.map(|v| v.d)))
     }
 }

@@ -223,10 +223,8 @@ fn null_vector(a: &[[f64; 5]; 4]) -> [f64; 5] {
     for (k, nk) in n.iter_mut().enumerate() {
         let mut m = Matrix4::zeros();
         for r in 0..4 {
-            let mut c2 = 0;
-            for c in (0..5).filter(|&c| c != k) {
+            for (c2, c) in (0..5).filter(|&c| c != k).enumerate() {
                 m[(r, c2)] = a[r][c];
-                c2 += 1;
             }
         }
         let sign = if k % 2 == 0 { 1.0 } else { -1.0 };

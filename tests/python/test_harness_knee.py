@@ -10,6 +10,7 @@ in between), then read their inputs and step. Initialization exchanges
 outputs and inputs in initialization mode in declaration order until no
 value changes.
 """
+import functools
 import os
 import subprocess
 import sys
@@ -27,7 +28,14 @@ ROOT = Path(__file__).resolve().parents[2]
 SSP = Path(os.environ.get("KNEE_SSP", ROOT / "dist" / "systems" / "knee_rotation.ssp"))
 NS = {"ssd": "http://ssp-standard.org/SSP1/SystemStructureDescription", "ssc": "http://ssp-standard.org/SSP1/SystemStructureCommon"}
 
-needs_knee = pytest.mark.skipif(not SSP.exists(), reason="dist/systems/knee_rotation.ssp missing: run `cargo xtask dist`")
+def needs_knee(test):
+    """The test needs dist/systems/knee_rotation.ssp, which conftest builds
+    with `cargo xtask dist`; a missing file fails the test, it never skips."""
+    def run(*args, **kwargs):
+        if not SSP.exists():
+            pytest.fail(f"{SSP} is missing: `cargo xtask dist` did not write it")
+        return test(*args, **kwargs)
+    return functools.wraps(test)(run)
 
 
 @pytest.fixture(scope="module")

@@ -251,7 +251,7 @@ impl Api {
         }
     }
 
-    /// `DaqCtrlBase_Create(Scenario)`: Base[91].
+    /// `DaqCtrlBase_Create(Scenario)`: Base\[91\].
     pub fn create(&self, scenario: i32, device: &str) -> Result<Handle, DaqError> {
         let f = entry!(
             self,
@@ -271,7 +271,7 @@ impl Api {
         Ok(Handle(h))
     }
 
-    /// `xxxCtrl_Dispose`: Base[84].
+    /// `xxxCtrl_Dispose`: Base\[84\].
     pub fn dispose(&self, obj: Handle) -> Result<(), DaqError> {
         let f = entry!(
             self,
@@ -285,7 +285,7 @@ impl Api {
         Ok(())
     }
 
-    /// `xxxCtrl_setSelectedDevice`: Base[86].
+    /// `xxxCtrl_setSelectedDevice`: Base\[86\].
     pub fn select_device(&self, obj: Handle, description: &str, mode: i32) -> Result<(), DaqError> {
         let f = entry!(
             self,
@@ -299,7 +299,7 @@ impl Api {
         Self::check(unsafe { f(obj.0, &info) }, "setSelectedDevice", description)
     }
 
-    /// `Array_getLength`: Base[1]; `Array_getItem`: Base[2].
+    /// `Array_getLength`: Base\[1\]; `Array_getItem`: Base\[2\].
     fn array_item(
         &self,
         arr: Handle,
@@ -349,8 +349,8 @@ impl Api {
         Ok(Handle(h))
     }
 
-    /// `InstantAoCtrl_getChannels` (Ao[26]) item `ch`, then
-    /// `AoChannel_setValueRange` (Ao[2]).
+    /// `InstantAoCtrl_getChannels` (Ao\[26\]) item `ch`, then
+    /// `AoChannel_setValueRange` (Ao\[2\]).
     pub fn ao_set_value_range(
         &self,
         obj: Handle,
@@ -383,7 +383,7 @@ impl Api {
         )
     }
 
-    /// `InstantAoCtrl_WriteAny` (Ao[32]) with scaled values (volts).
+    /// `InstantAoCtrl_WriteAny` (Ao\[32\]) with scaled values (volts).
     pub fn ao_write(
         &self,
         obj: Handle,
@@ -411,7 +411,7 @@ impl Api {
         Self::check(code, "InstantAoCtrl_WriteAny", device)
     }
 
-    /// `UdCounterCtrl_setChannelStart` (Cntr[36]) and `setChannelCount` (Cntr[38]).
+    /// `UdCounterCtrl_setChannelStart` (Cntr\[36\]) and `setChannelCount` (Cntr\[38\]).
     pub fn ud_set_channels(
         &self,
         obj: Handle,
@@ -447,9 +447,9 @@ impl Api {
         )
     }
 
-    /// `UdCounterCtrl_getChannels` (Cntr[128]) item `ch` (the device's
+    /// `UdCounterCtrl_getChannels` (Cntr\[128\]) item `ch` (the device's
     /// channel number, as bdaqctrl.h's `UdCounterCtrl_getCHPtr` indexes it), then
-    /// `UdChannel_setCountingType` (Cntr[116]).
+    /// `UdChannel_setCountingType` (Cntr\[116\]).
     pub fn ud_set_counting_type(
         &self,
         obj: Handle,
@@ -482,7 +482,7 @@ impl Api {
         )
     }
 
-    /// `UdCounterCtrl_ValueReset` (Cntr[126]).
+    /// `UdCounterCtrl_ValueReset` (Cntr\[126\]).
     pub fn ud_value_reset(&self, obj: Handle, device: &str) -> Result<(), DaqError> {
         let f = entry!(
             self,
@@ -495,7 +495,7 @@ impl Api {
         Self::check(unsafe { f(obj.0) }, "UdCounterCtrl_ValueReset", device)
     }
 
-    /// `UdCounterCtrl_setEnabled` (Cntr[40]).
+    /// `UdCounterCtrl_setEnabled` (Cntr\[40\]).
     pub fn ud_set_enabled(&self, obj: Handle, enabled: bool, device: &str) -> Result<(), DaqError> {
         let f = entry!(
             self,
@@ -512,7 +512,7 @@ impl Api {
         )
     }
 
-    /// `UdCounterCtrl_Read` (Cntr[127]): counts of the selected channels.
+    /// `UdCounterCtrl_Read` (Cntr\[127\]): counts of the selected channels.
     pub fn ud_read(&self, obj: Handle, out: &mut [i32], device: &str) -> Result<(), DaqError> {
         let f = entry!(
             self,
@@ -529,7 +529,7 @@ impl Api {
         )
     }
 
-    /// `InstantDiCtrl_ReadBit` (Dio[49]).
+    /// `InstantDiCtrl_ReadBit` (Dio\[49\]).
     pub fn di_read_bit(
         &self,
         obj: Handle,

@@ -25,10 +25,10 @@ pub const DEFAULT_MULTICAST_GROUP: &str = "239.255.42.99";
 /// Bit 0 of a rigid body's `params`: tracked successfully in this frame.
 pub const RIGID_BODY_TRACKING_VALID: u16 = 0x01;
 
-/// Size of `sSender` (name[256], Version[4], NatNetVersion[4]).
+/// Size of `sSender` (name\[256\], Version\[4\], NatNetVersion\[4\]).
 pub const SENDER_LEN: usize = 264;
 /// Size of the NatNet 4 `sSender_Server` (sSender + clock u64 + data port u16
-/// + multicast flag u8 + group address [4]), packed.
+/// + multicast flag u8 + group address \[4\]), packed.
 pub const SENDER_SERVER_LEN: usize = SENDER_LEN + 8 + 2 + 1 + 4;
 
 /// A bitstream version `major.minor`.

@@ -23,12 +23,20 @@ fn defaults() -> KneeRobotParams {
 
 fn pose_output(name: &'static str, desc: &'static str, axis: usize) -> Variable {
     let v = Variable::real(name, desc).output();
-    if axis < 2 { v.unit(&METRE) } else { v.unit_displayed(&RADIAN, "deg") }
+    if axis < 2 {
+        v.unit(&METRE)
+    } else {
+        v.unit_displayed(&RADIAN, "deg")
+    }
 }
 
 fn velocity_output(name: &'static str, desc: &'static str, axis: usize) -> Variable {
     let v = Variable::real(name, desc).output();
-    if axis < 2 { v.unit(&METRE_PER_SECOND) } else { v.unit_displayed(&RADIAN_PER_SECOND, "deg/s") }
+    if axis < 2 {
+        v.unit(&METRE_PER_SECOND)
+    } else {
+        v.unit_displayed(&RADIAN_PER_SECOND, "deg/s")
+    }
 }
 
 fn sampled_pose(name: &'static str, desc: &'static str, axis: usize) -> Variable {
@@ -37,21 +45,44 @@ fn sampled_pose(name: &'static str, desc: &'static str, axis: usize) -> Variable
 
 fn wrench_input(name: &'static str, desc: &'static str, axis: usize) -> Variable {
     let v = Variable::real(name, desc).input().start_real(0.0);
-    if axis < 2 { v.unit(&NEWTON) } else { v.unit(&NEWTON_METRE) }
+    if axis < 2 {
+        v.unit(&NEWTON)
+    } else {
+        v.unit(&NEWTON_METRE)
+    }
 }
 
 fn wrench_output(name: &'static str, desc: &'static str, axis: usize) -> Variable {
     let v = Variable::real(name, desc).output().discrete();
-    if axis < 2 { v.unit(&NEWTON) } else { v.unit(&NEWTON_METRE) }
+    if axis < 2 {
+        v.unit(&NEWTON)
+    } else {
+        v.unit(&NEWTON_METRE)
+    }
 }
 
 fn start_pose(name: &'static str, desc: &'static str, axis: usize) -> Variable {
-    let v = Variable::real(name, desc).fixed().start_real(defaults().start[axis]);
-    if axis < 2 { v.unit(&METRE) } else { v.unit_displayed(&RADIAN, "deg") }
+    let v = Variable::real(name, desc)
+        .fixed()
+        .start_real(defaults().start[axis]);
+    if axis < 2 {
+        v.unit(&METRE)
+    } else {
+        v.unit_displayed(&RADIAN, "deg")
+    }
 }
 
-fn fixed_real(name: &'static str, desc: &'static str, value: f64, unit: &'static crate::Unit) -> Variable {
-    Variable::real(name, desc).fixed().start_real(value).unit(unit).min(0.0)
+fn fixed_real(
+    name: &'static str,
+    desc: &'static str,
+    value: f64,
+    unit: &'static crate::Unit,
+) -> Variable {
+    Variable::real(name, desc)
+        .fixed()
+        .start_real(value)
+        .unit(unit)
+        .min(0.0)
 }
 
 fn mass(name: &'static str, desc: &'static str, i: usize) -> Variable {
@@ -59,7 +90,12 @@ fn mass(name: &'static str, desc: &'static str, i: usize) -> Variable {
 }
 
 fn damping(name: &'static str, desc: &'static str, i: usize) -> Variable {
-    fixed_real(name, desc, defaults().drives.drive[i].damping, &NEWTON_SECOND_PER_METRE)
+    fixed_real(
+        name,
+        desc,
+        defaults().drives.drive[i].damping,
+        &NEWTON_SECOND_PER_METRE,
+    )
 }
 
 fn coulomb(name: &'static str, desc: &'static str, i: usize) -> Variable {
@@ -67,11 +103,17 @@ fn coulomb(name: &'static str, desc: &'static str, i: usize) -> Variable {
 }
 
 fn geometry_length(name: &'static str, desc: &'static str, value: f64) -> Variable {
-    Variable::real(name, desc).fixed().start_real(value).unit(&METRE)
+    Variable::real(name, desc)
+        .fixed()
+        .start_real(value)
+        .unit(&METRE)
 }
 
 fn geometry_angle(name: &'static str, desc: &'static str, value: f64) -> Variable {
-    Variable::real(name, desc).fixed().start_real(value).unit_displayed(&RADIAN, "deg")
+    Variable::real(name, desc)
+        .fixed()
+        .start_real(value)
+        .unit_displayed(&RADIAN, "deg")
 }
 
 fn q_min(name: &'static str, desc: &'static str, i: usize) -> Variable {
@@ -83,11 +125,20 @@ fn q_max(name: &'static str, desc: &'static str, i: usize) -> Variable {
 }
 
 fn encoder_resolution(name: &'static str, desc: &'static str, i: usize) -> Variable {
-    Variable::real(name, desc).fixed().start_real(defaults().sensors.encoder_resolution[i]).unit(&METRE).min(1e-12)
+    Variable::real(name, desc)
+        .fixed()
+        .start_real(defaults().sensors.encoder_resolution[i])
+        .unit(&METRE)
+        .min(1e-12)
 }
 
 fn ft_value(name: &'static str, desc: &'static str, value: f64, axis: usize) -> Variable {
-    fixed_real(name, desc, value, if axis < 2 { &NEWTON } else { &NEWTON_METRE })
+    fixed_real(
+        name,
+        desc,
+        value,
+        if axis < 2 { &NEWTON } else { &NEWTON_METRE },
+    )
 }
 
 fn ft_resolution(name: &'static str, desc: &'static str, axis: usize) -> Variable {

@@ -11,8 +11,9 @@ use plant::{Effort, LegParams, Push};
 
 use crate::model_info::{Capabilities, DefaultExperiment, FmuDescription, ModelInfo};
 use crate::units::{
-    KILOGRAM, METRE, METRE_PER_SECOND, NEWTON, NEWTON_METRE, NEWTON_METRE_PER_RADIAN, NEWTON_METRE_SECOND_PER_RADIAN,
-    NEWTON_PER_METRE, NEWTON_SECOND_PER_METRE, RADIAN, RADIAN_PER_SECOND, SECOND,
+    KILOGRAM, METRE, METRE_PER_SECOND, NEWTON, NEWTON_METRE, NEWTON_METRE_PER_RADIAN,
+    NEWTON_METRE_SECOND_PER_RADIAN, NEWTON_PER_METRE, NEWTON_SECOND_PER_METRE, RADIAN,
+    RADIAN_PER_SECOND, SECOND,
 };
 use crate::Variable;
 
@@ -39,44 +40,88 @@ fn default_push_count() -> i32 {
 }
 
 fn pose_input(name: &'static str, desc: &'static str, axis: usize) -> Variable {
-    let v = Variable::real(name, desc).input().start_real(defaults().rest[axis]);
-    if axis < 2 { v.unit(&METRE) } else { v.unit_displayed(&RADIAN, "deg") }
+    let v = Variable::real(name, desc)
+        .input()
+        .start_real(defaults().rest[axis]);
+    if axis < 2 {
+        v.unit(&METRE)
+    } else {
+        v.unit_displayed(&RADIAN, "deg")
+    }
 }
 
 fn velocity_input(name: &'static str, desc: &'static str, axis: usize) -> Variable {
     let v = Variable::real(name, desc).input().start_real(0.0);
-    if axis < 2 { v.unit(&METRE_PER_SECOND) } else { v.unit_displayed(&RADIAN_PER_SECOND, "deg/s") }
+    if axis < 2 {
+        v.unit(&METRE_PER_SECOND)
+    } else {
+        v.unit_displayed(&RADIAN_PER_SECOND, "deg/s")
+    }
 }
 
 fn wrench_output(name: &'static str, desc: &'static str, axis: usize) -> Variable {
     let v = Variable::real(name, desc).output().discrete();
-    if axis < 2 { v.unit(&NEWTON) } else { v.unit(&NEWTON_METRE) }
+    if axis < 2 {
+        v.unit(&NEWTON)
+    } else {
+        v.unit(&NEWTON_METRE)
+    }
 }
 
 fn rest(name: &'static str, desc: &'static str, axis: usize) -> Variable {
-    let v = Variable::real(name, desc).fixed().start_real(defaults().rest[axis]);
-    if axis < 2 { v.unit(&METRE) } else { v.unit_displayed(&RADIAN, "deg") }
+    let v = Variable::real(name, desc)
+        .fixed()
+        .start_real(defaults().rest[axis]);
+    if axis < 2 {
+        v.unit(&METRE)
+    } else {
+        v.unit_displayed(&RADIAN, "deg")
+    }
 }
 
 fn stiffness(name: &'static str, desc: &'static str, axis: usize) -> Variable {
-    let v = Variable::real(name, desc).fixed().start_real(defaults().stiffness[axis]).min(0.0);
-    if axis < 2 { v.unit(&NEWTON_PER_METRE) } else { v.unit(&NEWTON_METRE_PER_RADIAN) }
+    let v = Variable::real(name, desc)
+        .fixed()
+        .start_real(defaults().stiffness[axis])
+        .min(0.0);
+    if axis < 2 {
+        v.unit(&NEWTON_PER_METRE)
+    } else {
+        v.unit(&NEWTON_METRE_PER_RADIAN)
+    }
 }
 
 fn damping(name: &'static str, desc: &'static str, axis: usize) -> Variable {
-    let v = Variable::real(name, desc).fixed().start_real(defaults().damping[axis]).min(0.0);
-    if axis < 2 { v.unit(&NEWTON_SECOND_PER_METRE) } else { v.unit(&NEWTON_METRE_SECOND_PER_RADIAN) }
+    let v = Variable::real(name, desc)
+        .fixed()
+        .start_real(defaults().damping[axis])
+        .min(0.0);
+    if axis < 2 {
+        v.unit(&NEWTON_SECOND_PER_METRE)
+    } else {
+        v.unit(&NEWTON_METRE_SECOND_PER_RADIAN)
+    }
 }
 
 fn push_time(name: &'static str, desc: &'static str, k: usize, field: usize) -> Variable {
     let p = default_push(k);
     let value = [p.start, p.rise, p.hold, p.fall][field];
-    Variable::real(name, desc).fixed().start_real(value).unit(&SECOND).min(0.0)
+    Variable::real(name, desc)
+        .fixed()
+        .start_real(value)
+        .unit(&SECOND)
+        .min(0.0)
 }
 
 fn push_amplitude(name: &'static str, desc: &'static str, k: usize, axis: usize) -> Variable {
-    let v = Variable::real(name, desc).fixed().start_real(default_push(k).amplitude[axis]);
-    if axis < 2 { v.unit(&NEWTON) } else { v.unit(&NEWTON_METRE) }
+    let v = Variable::real(name, desc)
+        .fixed()
+        .start_real(default_push(k).amplitude[axis]);
+    if axis < 2 {
+        v.unit(&NEWTON)
+    } else {
+        v.unit(&NEWTON_METRE)
+    }
 }
 
 crate::variable_table! {
@@ -157,10 +202,46 @@ pub const STIFFNESS_VRS: [u32; 4] = [STIFFNESS_X, STIFFNESS_Z, STIFFNESS_THETA, 
 pub const DAMPING_VRS: [u32; 4] = [DAMPING_X, DAMPING_Z, DAMPING_THETA, DAMPING_PSI];
 /// Per push slot: start, rise, hold, fall, Fx, Fz, My, Mz.
 pub const PUSH_VRS: [[u32; 8]; PUSH_SLOTS] = [
-    [PUSH1_START, PUSH1_RISE, PUSH1_HOLD, PUSH1_FALL, PUSH1_FX, PUSH1_FZ, PUSH1_MY, PUSH1_MZ],
-    [PUSH2_START, PUSH2_RISE, PUSH2_HOLD, PUSH2_FALL, PUSH2_FX, PUSH2_FZ, PUSH2_MY, PUSH2_MZ],
-    [PUSH3_START, PUSH3_RISE, PUSH3_HOLD, PUSH3_FALL, PUSH3_FX, PUSH3_FZ, PUSH3_MY, PUSH3_MZ],
-    [PUSH4_START, PUSH4_RISE, PUSH4_HOLD, PUSH4_FALL, PUSH4_FX, PUSH4_FZ, PUSH4_MY, PUSH4_MZ],
+    [
+        PUSH1_START,
+        PUSH1_RISE,
+        PUSH1_HOLD,
+        PUSH1_FALL,
+        PUSH1_FX,
+        PUSH1_FZ,
+        PUSH1_MY,
+        PUSH1_MZ,
+    ],
+    [
+        PUSH2_START,
+        PUSH2_RISE,
+        PUSH2_HOLD,
+        PUSH2_FALL,
+        PUSH2_FX,
+        PUSH2_FZ,
+        PUSH2_MY,
+        PUSH2_MZ,
+    ],
+    [
+        PUSH3_START,
+        PUSH3_RISE,
+        PUSH3_HOLD,
+        PUSH3_FALL,
+        PUSH3_FX,
+        PUSH3_FZ,
+        PUSH3_MY,
+        PUSH3_MZ,
+    ],
+    [
+        PUSH4_START,
+        PUSH4_RISE,
+        PUSH4_HOLD,
+        PUSH4_FALL,
+        PUSH4_FX,
+        PUSH4_FZ,
+        PUSH4_MY,
+        PUSH4_MZ,
+    ],
 ];
 
 /// The PatientLeg FMU.
