@@ -86,4 +86,5 @@ pub fn cstr(s: &str) -> CString {
 }
 
 /// The project's seeded PRNG, so random tests are reproducible.
+#[allow(unused_imports)] // each test binary that includes this module uses a part of it
 pub use prng::SplitMix64 as Rng;
