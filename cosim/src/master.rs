@@ -392,7 +392,7 @@ impl Master {
         for (ci, c) in sys.components.iter().enumerate() {
             let cs = c.fmu.model_description.co_simulation.as_ref();
             let variable_ok = cs.is_some_and(|cs| cs.can_handle_variable_communication_step_size);
-            let ragged = ragged_end || !base_ticks.is_multiple_of(ratios[ci]);
+            let ragged = ragged_end || base_ticks % ratios[ci] != 0;
             if ragged && !variable_ok {
                 return Err(CosimError::Component {
                     component: c.name.clone(),
