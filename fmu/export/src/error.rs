@@ -69,6 +69,19 @@ pub enum FmiError {
     },
     #[error("{function}: communicationStepSize {h} must be positive and finite")]
     BadStepSize { function: &'static str, h: f64 },
+    #[error("{function}: communicationStepSize {h:e} s exceeds the largest step these FMUs take in one call ({max} s); split it into shorter steps")]
+    StepTooLong {
+        function: &'static str,
+        h: f64,
+        max: f64,
+    },
+    #[error("{function}: the model computed {name} = {value} at t = {time} s (outputs must be finite); the instance is now in the error state")]
+    NonFiniteOutput {
+        function: &'static str,
+        name: &'static str,
+        value: f64,
+        time: f64,
+    },
     #[error("{function}: the step would end at {end}, after the stop time {stop}")]
     PastStopTime {
         function: &'static str,
@@ -100,6 +113,9 @@ impl FmiError {
     /// Model failures and panics leave the instance unusable until reset;
     /// misuse by the importer (wrong state, bad arguments) leaves it as it was.
     pub fn is_fatal_to_instance(&self) -> bool {
-        matches!(self, FmiError::Model { .. } | FmiError::Panic { .. })
+        matches!(
+            self,
+            FmiError::Model { .. } | FmiError::Panic { .. } | FmiError::NonFiniteOutput { .. }
+        )
     }
 }

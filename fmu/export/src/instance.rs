@@ -53,6 +53,12 @@ pub(crate) struct Instance<M: Model> {
 /// time: masters compute `t = start + i*h` while the FMU keeps `t + h`.
 const TIME_TOLERANCE: f64 = 1e-9;
 
+/// The longest communication step one `doStep` accepts, in seconds. The
+/// models subdivide a step into their internal steps (the plant and leg at
+/// 1 ms), so a step's cost grows with its length; an hour keeps every call
+/// within seconds, far above any step a co-simulation of these models takes.
+pub const MAX_COMMUNICATION_STEP: f64 = 3600.0;
+
 fn entry_for<'t>(table: &'t Table, function: &'static str, vr: u32) -> Result<&'t Entry, FmiError> {
     table
         .entry(vr)
@@ -200,6 +206,13 @@ impl<M: Model> Instance<M> {
         if !(h > 0.0 && h.is_finite()) {
             return Err(FmiError::BadStepSize { function, h });
         }
+        if h > MAX_COMMUNICATION_STEP {
+            return Err(FmiError::StepTooLong {
+                function,
+                h,
+                max: MAX_COMMUNICATION_STEP,
+            });
+        }
         let end = t + h;
         if let Some(stop) = self.stop_time {
             if end > stop + TIME_TOLERANCE * stop.abs().max(1.0) {
@@ -226,6 +239,19 @@ impl<M: Model> Instance<M> {
                 function,
                 message: e.to_string(),
             })?;
+        // A non-finite output would flow on into the other FMUs as a number.
+        for &vr in &self.table.real_outputs {
+            let value = self.values.real(vr);
+            if !value.is_finite() {
+                let name = self.table.entry(vr).map_or("?", |e| e.name);
+                return Err(FmiError::NonFiniteOutput {
+                    function,
+                    name,
+                    value,
+                    time: end,
+                });
+            }
+        }
         self.values.set_time(end);
         Ok(())
     }

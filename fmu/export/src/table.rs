@@ -27,6 +27,8 @@ pub struct Table {
     pub(crate) guid: String,
     entries: Vec<Option<Entry>>,
     pub(crate) start: Values,
+    /// Value references of the Real outputs, checked finite after each step.
+    pub(crate) real_outputs: Vec<u32>,
 }
 
 impl Table {
@@ -52,7 +54,14 @@ impl Table {
             });
         }
         let guid = description.guid();
+        let real_outputs = description
+            .variables
+            .iter()
+            .filter(|v| v.causality == Causality::Output && v.var_type == VarType::Real)
+            .map(|v| v.value_reference)
+            .collect();
         Ok(Table {
+            real_outputs,
             guid,
             start: Values::from_description(&description),
             entries,

@@ -472,3 +472,34 @@ fn instances_on_parallel_threads_give_the_single_threaded_result() {
     assert_eq!(serial, parallel);
     assert!(serial.iter().all(|&(_, n)| n == 1000));
 }
+
+#[test]
+fn an_absurd_step_is_refused_by_name_and_changes_nothing() {
+    let f = instantiate();
+    f.init();
+    assert_eq!(f.step(0.0, 1e300), ERROR);
+    assert!(
+        f.cap.contains("communicationStepSize 1e300 s exceeds")
+            && f.cap.contains(&format!("({} s)", fmu_export::MAX_COMMUNICATION_STEP)),
+        "{:?}",
+        f.cap.messages
+    );
+    assert_eq!(f.step(0.0, 0.01), OK, "misuse leaves the instance usable");
+}
+
+#[test]
+fn a_non_finite_output_is_an_error_not_a_number() {
+    let f = instantiate();
+    assert_eq!(f.set_real(t::Y0, 1.7e308), OK);
+    assert_eq!(f.set_real(t::U_MAX, f64::MAX), OK);
+    f.init();
+    // y = u + (y - u) a overflows: (1.7e308 + 1.7e308) is inf.
+    assert_eq!(f.set_real(t::U, -1.7e308), OK);
+    assert_eq!(f.step(0.0, 0.01), ERROR);
+    assert!(
+        f.cap.contains("the model computed y = inf at t = 0.01 s"),
+        "{:?}",
+        f.cap.messages
+    );
+    assert_eq!(f.step(0.01, 0.01), ERROR, "the instance is in the error state");
+}
