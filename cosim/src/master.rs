@@ -341,6 +341,10 @@ impl Comp {
 /// How a stepping loop ended: steps taken, time reached, who asked to terminate.
 type RunEnd = (u64, f64, Option<(String, f64)>);
 
+/// The most base steps a run may take: 2^53, the last count at which every
+/// communication point `start + k * step` is computed from an exact `k`.
+pub const MAX_STEPS: u64 = 1 << 53;
+
 /// A system instantiated and wired, ready to initialize and run.
 pub struct Master {
     comps: Vec<Comp>,
@@ -360,17 +364,31 @@ pub struct Master {
 impl Master {
     /// Instantiates every component, applies parameters and wires connections.
     pub fn new(sys: &SystemSpec, opts: RunOptions) -> Result<Master> {
-        if opts.step.is_nan()
-            || opts.step <= 0.0
-            || opts.stop_time.is_nan()
-            || opts.stop_time <= opts.start_time
-        {
+        for (what, v) in [
+            ("start time", opts.start_time),
+            ("stop time", opts.stop_time),
+            ("step", opts.step),
+        ] {
+            if !v.is_finite() {
+                return Err(CosimError::Usage(format!(
+                    "the {what} {v} s (from the command line or the default experiment) is not a finite number"
+                )));
+            }
+        }
+        if opts.step <= 0.0 || opts.stop_time <= opts.start_time {
             return Err(CosimError::Usage(format!(
                 "need a positive step and stop time after start time (step {}, start {}, stop {})",
                 opts.step, opts.start_time, opts.stop_time
             )));
         }
         let span = opts.stop_time - opts.start_time;
+        if span / opts.step > MAX_STEPS as f64 {
+            return Err(CosimError::Usage(format!(
+                "from {:e} s to {:e} s in steps of {:e} s: more than 2^53 = {MAX_STEPS} steps, \
+                 beyond which the time grid is no longer exact; choose a nearer stop time or a longer step",
+                opts.start_time, opts.stop_time, opts.step
+            )));
+        }
         let base_ticks = (span / opts.step - 1e-9).ceil().max(1.0) as u64;
 
         let mut ratios = vec![1u64; sys.components.len()];

@@ -91,7 +91,7 @@ impl Results {
 }
 
 fn csv_field(s: &str) -> String {
-    if s.contains([',', '"', '\n']) {
+    if s.contains([',', '"', '\n', '\r']) {
         format!("\"{}\"", s.replace('"', "\"\""))
     } else {
         s.to_string()
@@ -116,17 +116,18 @@ mod tests {
 
     #[test]
     fn csv_round_trips_numbers() {
-        let mut r = Results::new(vec!["a.x".into(), "b,y".into()]);
+        let mut r = Results::new(vec!["a.x".into(), "b,y".into(), "c\rz".into()]);
         for v in [0.1 + 0.2, 1e-300, -3.0e20] {
             r.push_time(1.0);
             r.push_value(v);
             r.push_value(f64::NAN);
+            r.push_value(0.0);
         }
         let mut out = Vec::new();
         r.write_to(&mut out).unwrap();
         let text = String::from_utf8(out).unwrap();
         let lines: Vec<&str> = text.lines().collect();
-        assert_eq!(lines[0], "time,a.x,\"b,y\"");
+        assert_eq!(lines[0], "time,a.x,\"b,y\",\"c\rz\"");
         let parsed: Vec<f64> = lines[1..]
             .iter()
             .map(|l| l.split(',').nth(1).unwrap().parse().unwrap())

@@ -25,8 +25,8 @@ mod values;
 
 pub use boundary::CValue;
 pub use error::FmiError;
-pub use instance::MAX_COMMUNICATION_STEP;
 pub use instance::State;
+pub use instance::MAX_COMMUNICATION_STEP;
 pub use logging::Status;
 pub use model_description;
 pub use table::Table;

@@ -480,7 +480,8 @@ fn an_absurd_step_is_refused_by_name_and_changes_nothing() {
     assert_eq!(f.step(0.0, 1e300), ERROR);
     assert!(
         f.cap.contains("communicationStepSize 1e300 s exceeds")
-            && f.cap.contains(&format!("({} s)", fmu_export::MAX_COMMUNICATION_STEP)),
+            && f.cap
+                .contains(&format!("({} s)", fmu_export::MAX_COMMUNICATION_STEP)),
         "{:?}",
         f.cap.messages
     );
@@ -501,5 +502,9 @@ fn a_non_finite_output_is_an_error_not_a_number() {
         "{:?}",
         f.cap.messages
     );
-    assert_eq!(f.step(0.01, 0.01), ERROR, "the instance is in the error state");
+    assert_eq!(
+        f.step(0.01, 0.01),
+        ERROR,
+        "the instance is in the error state"
+    );
 }
