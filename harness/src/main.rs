@@ -36,6 +36,8 @@ enum Command {
     Sweep(cli::sweep::Args),
     /// The cache of unpacked FMUs and SSP systems: `cache clean`.
     Cache(cli::cache::Args),
+    /// Fit the drives (friction, breakaway, reflected mass, offset) to robot logs; identified.json/.ssv, report.md, figures.
+    Identify(cli::identify::Args),
 }
 
 fn main() -> ExitCode {
@@ -48,6 +50,7 @@ fn main() -> ExitCode {
         Command::Report(args) => cli::report::run(args),
         Command::Sweep(args) => cli::sweep::run(args),
         Command::Cache(args) => cli::cache::run(args),
+        Command::Identify(args) => cli::identify::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

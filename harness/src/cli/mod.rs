@@ -2,6 +2,7 @@
 
 pub mod cache;
 pub mod experiment;
+pub mod identify;
 pub mod kinematics;
 pub mod report;
 pub mod sweep;
