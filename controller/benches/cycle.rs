@@ -6,7 +6,7 @@
 use std::hint::black_box;
 use std::time::Instant;
 
-use controller::robot::Pose;
+use controller::robot::{Joints, Pose};
 use controller::{Branch, Candidate, Controller, Inputs, Params};
 
 fn summary(name: &str, mut ns: Vec<u64>) {
@@ -117,7 +117,7 @@ fn main() {
             times.push(dt);
         }
         let x_c = robot
-            .fk(&Pose::from(out.q_d), &Pose::from(inp.x_c))
+            .fk(&Joints::from(out.q_d), &Pose::from(inp.x_c))
             .unwrap()
             .x;
         inp.x_c = [x_c[0], x_c[1], x_c[2], x_c[3]];
@@ -153,7 +153,7 @@ fn main() {
             times.push(dt);
         }
         let x_c = robot
-            .fk(&Pose::from(out.q_d), &Pose::from(inp.x_c))
+            .fk(&Joints::from(out.q_d), &Pose::from(inp.x_c))
             .unwrap()
             .x;
         inp.x_c = [x_c[0], x_c[1], x_c[2], x_c[3]];
@@ -163,7 +163,7 @@ fn main() {
 
     // Idle: the neutral pose, no branch runs (IK, two Omega, gravity, PD).
     let mut ctl = Controller::new(Params::default()).unwrap();
-    let inp = inputs(&ctl, [0.0, 0.75, 0.0, 0.0], [0.5, -1.0, 0.1, 0.3]);
+    let inp = inputs(&ctl, Pose::NEUTRAL.to_array(), [0.5, -1.0, 0.1, 0.3]);
     let mut times = Vec::with_capacity(cycles);
     for _ in 0..cycles {
         let t0 = Instant::now();
@@ -177,7 +177,7 @@ fn main() {
     // Parts, for orientation.
     let robot = ctl.robot().clone();
     let x = Pose::from(singular);
-    let q = robot.ik(&x).unwrap().q + Pose::new(1e-4, 0.0, 0.0, -1e-4);
+    let q = robot.ik(&x).unwrap().q + Joints::new(1e-4, 0.0, 0.0, -1e-4);
     let mut times = Vec::with_capacity(cycles);
     for _ in 0..cycles {
         let t0 = Instant::now();

@@ -16,7 +16,8 @@
 //! `m = c = 0` (a static gain, which would let `X_a` jump with the force and
 //! with `ext_pin`) is rejected by parameter validation.
 
-use crate::params::{ParamError, AXIS_NAMES};
+use crate::params::ParamError;
+use robot::POSE_AXES;
 
 /// Diagonal admittance model, one entry per pose coordinate `x, z, theta, psi`.
 /// Units: `m` in kg (kg·m² for the angles), `c` in N·s/m (N·m·s/rad),
@@ -55,7 +56,7 @@ impl AdmittanceModel {
             }
             if self.m[axis] == 0.0 && self.c[axis] == 0.0 {
                 return Err(ParamError::StaticAdmittance {
-                    axis: AXIS_NAMES[axis],
+                    axis: POSE_AXES[axis],
                 });
             }
         }

@@ -142,7 +142,7 @@ impl Predictor {
     /// The first Newton step from `X_c` toward `q`:
     /// `X_c - J(X_c)^-1 (q(X_c) - q)`.
     fn first_step(&self, q: &Joints) -> Pose {
-        self.x_c - self.j_inv * (self.q_c_model - q)
+        self.x_c - Pose::from(self.j_inv * (self.q_c_model - q))
     }
 }
 
@@ -179,7 +179,7 @@ pub fn fn_feasibility(
         let mut q_ch = *q_d;
         q_ch[pair[0]] += step * col[0] as f64;
         q_ch[pair[1]] += step * col[1] as f64;
-        let inside = (0..4).all(|i| lim.q_min[i] < q_ch[i] && q_ch[i] < lim.q_max[i]);
+        let inside = (0..4).all(|i| lim.actuator(i).contains_strictly(q_ch[i]));
         if !inside {
             out[k] = Candidate::ActuatorLimit;
             continue;

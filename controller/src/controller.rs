@@ -11,7 +11,7 @@
 //! 7. if every output is finite, commit the new state; otherwise report an
 //!    error and hold the previous outputs.
 
-use robot::{Ik, OmegaReport, Pose, Robot};
+use robot::{Ik, Joints, OmegaReport, Pose, Robot};
 use thiserror::Error;
 
 use crate::admittance::{dead_zone, Admittance};
@@ -140,10 +140,6 @@ fn pose(a: &[f64; 4]) -> Pose {
     Pose::new(a[0], a[1], a[2], a[3])
 }
 
-fn arr(p: &Pose) -> [f64; 4] {
-    [p[0], p[1], p[2], p[3]]
-}
-
 impl Controller {
     /// Validates `params` and builds a controller at rest (DeltaX = 0,
     /// Δι = 0, `ext_pin = 1`, outputs zero).
@@ -252,7 +248,7 @@ impl Controller {
         let ik_a: Option<Ik> = robot.ik(&x_a).ok();
         let q_a = match &ik_a {
             Some(ik) => {
-                out.q_a = arr(&ik.q);
+                out.q_a = ik.q.to_array();
                 let rep = robot.omega_from_ik(&x_a, ik);
                 out.omega_a = rep.omega;
                 out.min_omega_a = rep.min;
@@ -266,7 +262,7 @@ impl Controller {
                 out.status.x_a_invalid = true;
                 out.q_a = self.state.last_q_a.unwrap_or(inputs.q_c);
                 out.min_omega_a = 0.0;
-                pose(&out.q_a)
+                Joints::from(out.q_a)
             }
         };
 
@@ -309,7 +305,7 @@ impl Controller {
                     gate: tun.ext_pin_gate,
                 },
             );
-            out.q_d = arr(&step.q_d);
+            out.q_d = step.q_d.to_array();
             out.d_iota = step.d_iota;
             out.ext_pin = step.ext_pin;
             out.avoidance = step.report;
@@ -331,14 +327,14 @@ impl Controller {
 
         // Gravity at the measured pose, with a continuous fallback.
         let tau_g = match robot.gravity_forces(&x_c) {
-            Ok(g) if g.iter().all(|v| v.is_finite()) => arr(&g),
+            Ok(g) if g.iter().all(|v| v.is_finite()) => g.to_array(),
             _ => {
                 out.status.gravity_fallback = true;
                 match self.state.last_tau_g {
                     Some(g) => g,
                     None => match robot.gravity_forces(&x_a) {
                         Ok(g) if !out.status.x_a_invalid && g.iter().all(|v| v.is_finite()) => {
-                            arr(&g)
+                            g.to_array()
                         }
                         _ => [0.0; 4],
                     },

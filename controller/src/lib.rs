@@ -16,7 +16,7 @@
 //! use controller::{Controller, Inputs, Params};
 //!
 //! let mut ctl = Controller::new(Params::default()).unwrap();
-//! let x = [0.0, 0.75, 0.0, 0.0]; // neutral pose (m, m, rad, rad)
+//! let x = controller::robot::Pose::NEUTRAL.to_array(); // (m, m, rad, rad)
 //! let q = ctl.robot().ik(&controller::robot::Pose::from(x)).unwrap().q;
 //! let inputs = Inputs {
 //!     x_r: x,

@@ -8,9 +8,6 @@ use thiserror::Error;
 
 use crate::admittance::AdmittanceModel;
 
-/// Pose axis names, in the order of `X = [x, z, theta, psi]`.
-pub const AXIS_NAMES: [&str; 4] = ["x", "z", "theta", "psi"];
-
 /// A parameter value the controller cannot run with. `name` is the FMU
 /// parameter name (`k_psi`, `Kp2`, `v_d`, ...).
 #[derive(Debug, Clone, PartialEq, Error)]
@@ -54,6 +51,10 @@ pub const KD_SPEC: [f64; 4] = [109.75, 109.75, 109.75, 17927.45];
 pub const FORCE_PER_VOLT_SPEC: [f64; 4] = [28.4628, 28.4628, 28.4628, 246.6779];
 /// Saturation of the drive command (V) (spec, "Drive chain").
 pub const U_MAX_SPEC: f64 = 9.5;
+/// `Omega_lim` (degrees), Table A.1: the singularity threshold of Algorithm 1.
+pub const OMEGA_LIM_DEG_PAPER: f64 = 2.0;
+/// `v_d` (m/s), Table A.1: the avoidance velocity per actuator.
+pub const V_D_PAPER: f64 = 0.01;
 /// Default time constant of the derivative filter (s); see the README for
 /// why it is small.
 pub const DERIVATIVE_FILTER_TIME_DEFAULT: f64 = 0.002;
@@ -94,8 +95,8 @@ impl Default for Tunable {
             admittance: AdmittanceModel::PAPER,
             dead_zone: [0.0; 4],
             avoidance: true,
-            v_d: 0.01,
-            omega_lim_deg: 2.0,
+            v_d: V_D_PAPER,
+            omega_lim_deg: OMEGA_LIM_DEG_PAPER,
             ext_pin_gate: ExtPinGate::Published,
             kp: KP_SPEC,
             kd: KD_SPEC,

@@ -1,10 +1,10 @@
 //! The second layer in a kinematic "perfect tracking" loop: the robot's pose
 //! is `X_c = FK(q_d)` (from the previous pose), the encoders read `q_c = q_d`.
 
-use controller::robot::{Pose, Robot, M_PA};
+use controller::robot::{Joints, Pose, Robot, M_PA};
 use controller::{Branch, Controller, Inputs, Outputs, Params, M_AV};
 
-const NEUTRAL: [f64; 4] = [0.0, 0.75, 0.0, 0.0];
+const NEUTRAL: [f64; 4] = Pose::NEUTRAL.to_array();
 
 struct Loop {
     ctl: Controller,
@@ -38,7 +38,7 @@ impl Loop {
             q_c: self.q_c,
         };
         let out = *self.ctl.step(&inputs).unwrap();
-        let q_d = Pose::from(out.q_d);
+        let q_d = Joints::from(out.q_d);
         self.x_c = self
             .robot
             .fk(&q_d, &self.x_c)

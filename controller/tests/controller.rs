@@ -2,10 +2,10 @@
 //! changes, reset, the admittance gate in closed loop, PD+G and volts.
 
 use controller::params::{FORCE_PER_VOLT_SPEC, KD_SPEC, KP_SPEC};
-use controller::robot::{Pose, Robot};
+use controller::robot::{Joints, Pose, Robot};
 use controller::{Controller, Inputs, ParamError, Params, StepError, Tunable};
 
-const NEUTRAL: [f64; 4] = [0.0, 0.75, 0.0, 0.0];
+const NEUTRAL: [f64; 4] = Pose::NEUTRAL.to_array();
 
 fn inputs_at(robot: &Robot, x: [f64; 4], f_c: [f64; 4]) -> Inputs {
     let q = robot.ik(&Pose::from(x)).unwrap().q;
@@ -255,8 +255,8 @@ fn ext_pin_zero_lets_delta_x_decay_smoothly_in_closed_loop() {
         prev_dx.push(out.delta_x);
         pins.push(out.ext_pin);
         prev_state = state;
-        x_c = robot.fk(&Pose::from(out.q_d), &x_c).unwrap().x;
-        q_c = Pose::from(out.q_d);
+        x_c = robot.fk(&Joints::from(out.q_d), &x_c).unwrap().x;
+        q_c = Joints::from(out.q_d);
     }
     assert!(
         gated_cycles > 10,

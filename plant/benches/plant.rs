@@ -38,9 +38,9 @@ fn closed_loop_wall(p: &KneeRobotParams, leg: &LegParams) -> f64 {
         let mut t = 0.0;
         for _ in 0..6000 {
             let o = *plant.outputs();
-            let tau = kp.component_mul(&(q0 - o.q_c))
-                - kd.component_mul(&((o.q_c - prev_q) / 0.01))
-                + robot.gravity_forces(&o.x_c).unwrap();
+            let tau = Joints::from(
+                kp.component_mul(&(q0 - o.q_c)) - kd.component_mul(&((o.q_c - prev_q) / 0.01)),
+            ) + robot.gravity_forces(&o.x_c).unwrap();
             prev_q = o.q_c;
             for _ in 0..10 {
                 let s = plant.state();
@@ -243,8 +243,9 @@ fn step_convergence() {
         for _ in 0..1000 {
             // PD+G at 100 Hz on the true state (a simple stand-in controller).
             let o = *plant.outputs();
-            let tau = kp.component_mul(&(q0 - o.q)) - kd.component_mul(&((o.q - prev_q) / 0.01))
-                + robot.gravity_forces(&o.x).unwrap();
+            let tau = Joints::from(
+                kp.component_mul(&(q0 - o.q)) - kd.component_mul(&((o.q - prev_q) / 0.01)),
+            ) + robot.gravity_forces(&o.x).unwrap();
             prev_q = o.q;
             for _ in 0..10 {
                 let s = plant.state();

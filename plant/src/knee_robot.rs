@@ -8,9 +8,6 @@ use crate::error::PlantError;
 use crate::motion::{self, Energy, Load, MotionError, State, RK4_REAL_LIMIT};
 use crate::sensors::{Encoders, ForceTorque, MotionCapture, SensorParams};
 
-/// The neutral pose of the paper's configuration, the default start.
-pub const NEUTRAL_POSE: [f64; 4] = [0.0, 0.75, 0.0, 0.0];
-
 /// Everything that defines a plant before it starts.
 #[derive(Debug, Clone)]
 pub struct KneeRobotParams {
@@ -31,7 +28,7 @@ impl KneeRobotParams {
         KneeRobotParams {
             robot,
             drives,
-            start: Pose::from(NEUTRAL_POSE),
+            start: Pose::NEUTRAL,
             integration_step: 1e-3,
             sensors: SensorParams::default(),
         }

@@ -215,7 +215,7 @@ impl LegParams {
     /// the README for the region of efforts where the paper's result holds.
     pub fn patient() -> LegParams {
         LegParams {
-            rest: Pose::new(0.0, 0.75, 0.0, 0.0),
+            rest: Pose::NEUTRAL,
             stiffness: Vector4::new(100.0, 200.0, 2.0, 5.0),
             damping: Vector4::new(20.0, 40.0, 0.3, 0.5),
             mass: 2.8,
@@ -232,7 +232,7 @@ impl LegParams {
     /// leg), twisted by the experimenter with one slow ramp of Mz.
     pub fn mannequin() -> LegParams {
         LegParams {
-            rest: Pose::new(0.0, 0.75, 0.0, 0.0),
+            rest: Pose::NEUTRAL,
             stiffness: Vector4::new(50.0, 100.0, 1.0, 1.0),
             damping: Vector4::new(10.0, 20.0, 0.2, 0.2),
             mass: 2.0,
@@ -244,7 +244,7 @@ impl LegParams {
     /// A leg that does nothing: no stiffness, no weight, no effort.
     pub fn none() -> LegParams {
         LegParams {
-            rest: Pose::new(0.0, 0.75, 0.0, 0.0),
+            rest: Pose::NEUTRAL,
             stiffness: Vector4::zeros(),
             damping: Vector4::zeros(),
             mass: 0.0,
@@ -398,7 +398,7 @@ mod tests {
     #[test]
     fn patient_pushes_three_times_toward_internal_rotation() {
         let leg = PatientLeg::new(LegParams::patient()).unwrap();
-        let x = Pose::new(0.0, 0.75, 0.0, 0.0);
+        let x = Pose::NEUTRAL;
         let mz: Vec<f64> = (0..600)
             .map(|k| leg.params().effort.at(k as f64 * 0.1)[3])
             .collect();

@@ -22,7 +22,7 @@ pub struct Load {
 
 impl Load {
     pub const ZERO: Load = Load {
-        tau: Vector4::new(0.0, 0.0, 0.0, 0.0),
+        tau: Joints::new(0.0, 0.0, 0.0, 0.0),
         q_ext: Vector4::new(0.0, 0.0, 0.0, 0.0),
     };
 }
@@ -127,7 +127,7 @@ pub fn rate_full(
     Ok((
         Rate {
             xd: s.xd,
-            xdd,
+            xdd: Pose::from(xdd),
             dissipation,
             power_in,
         },

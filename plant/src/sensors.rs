@@ -117,7 +117,7 @@ impl SensorParams {
                 return bad(name, v, "must be finite and >= 0");
             }
         }
-        const FT: [&str; 4] = ["Fx", "Fz", "My", "Mz"];
+        const FT: [&str; 4] = robot::WRENCH_AXES;
         for i in 0..4 {
             if !(self.ft_resolution[i].is_finite() && self.ft_resolution[i] > 0.0) {
                 return bad(

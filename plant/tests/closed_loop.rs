@@ -12,7 +12,7 @@ use plant::{Effort, KneeRobotParams, LegParams, SensorParams};
 use robot::{Pose, Robot, Vector4};
 
 fn neutral() -> Pose {
-    Pose::new(0.0, 0.75, 0.0, 0.0)
+    Pose::NEUTRAL
 }
 
 /// Perfect sensors, except the F/T tare, which makes a resting leg read zero.

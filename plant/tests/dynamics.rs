@@ -7,7 +7,7 @@ use plant::{Drives, KneeRobot, KneeRobotParams, State};
 use robot::{Joints, Pose, Robot, Vector4};
 
 fn neutral() -> Pose {
-    Pose::new(0.0, 0.75, 0.0, 0.0)
+    Pose::NEUTRAL
 }
 
 /// The real robot's drive masses but no friction and no end stops.

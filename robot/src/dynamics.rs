@@ -889,7 +889,7 @@ mod tests {
             Err(KinematicsError::NonFinite)
         );
         let huge = Pose::new(1e200, 1e200, 1e200, 1e200);
-        let x = Pose::new(0.0, 0.75, 0.0, 0.0);
+        let x = Pose::NEUTRAL;
         assert_eq!(model.dynamics(&x, &huge), Err(KinematicsError::NonFinite));
         assert_eq!(
             dynamics_ad(&robot, &x, &huge),

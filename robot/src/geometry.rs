@@ -9,6 +9,7 @@ use std::path::{Path, PathBuf};
 use nalgebra::Vector3;
 use serde::Deserialize;
 
+use crate::coordinates::{JointRange, GEOMETRY_NAMES};
 use crate::mass::MassProperties;
 
 /// `RParam = [R1, R2, R3, d_s, beta_FD, beta_FI, Rm1, Rm2, Rm3, beta_MD, beta_MI]`
@@ -80,6 +81,24 @@ impl RParam {
             beta_md,
             beta_mi,
         }
+    }
+
+    /// The spec's vector `RParam` (metres and radians), named by
+    /// [`GEOMETRY_NAMES`]; the inverse of [`RParam::from_array`].
+    pub fn to_array(&self) -> [f64; 11] {
+        [
+            self.r1,
+            self.r2,
+            self.r3,
+            self.d_s,
+            self.beta_fd,
+            self.beta_fi,
+            self.rm1,
+            self.rm2,
+            self.rm3,
+            self.beta_md,
+            self.beta_mi,
+        ]
     }
 
     /// Base points `F_l` of the three UPS limbs (A0, B0, C0), fixed frame.
@@ -158,6 +177,18 @@ impl Limits {
         spherical_max: 38.0 * DEG,
         universal_max: 90.0 * DEG,
     };
+}
+
+impl Limits {
+    /// The stroke of actuator `i` (0-based, `[q13, q23, q33, q42]`).
+    pub fn actuator(&self, i: usize) -> JointRange {
+        JointRange::new(self.q_min[i], self.q_max[i])
+    }
+
+    /// The strokes of the four actuators.
+    pub fn actuators(&self) -> [JointRange; 4] {
+        [0, 1, 2, 3].map(|i| self.actuator(i))
+    }
 }
 
 impl Default for Limits {
@@ -280,29 +311,24 @@ impl Robot {
                 value,
                 reason,
             };
-        let lengths = [
-            ("R1", f.r1),
-            ("R2", f.r2),
-            ("R3", f.r3),
-            ("Rm1", f.rm1),
-            ("Rm2", f.rm2),
-            ("Rm3", f.rm3),
+        // As read (angles in degrees), in the order of GEOMETRY_NAMES.
+        let read = [
+            f.r1, f.r2, f.r3, f.d_s, f.beta_fd, f.beta_fi, f.rm1, f.rm2, f.rm3, f.beta_md,
+            f.beta_mi,
         ];
-        for (field, v) in lengths {
-            if !v.is_finite() || v <= 0.0 {
-                return Err(invalid(field, v, "must be a positive length in metres"));
+        // The radii first, then the offset and the angles: the order of the checks.
+        for k in [0, 1, 2, 6, 7, 8] {
+            if !read[k].is_finite() || read[k] <= 0.0 {
+                return Err(invalid(
+                    GEOMETRY_NAMES[k],
+                    read[k],
+                    "must be a positive length in metres",
+                ));
             }
         }
-        let angles = [
-            ("d_s", f.d_s),
-            ("beta_FD", f.beta_fd),
-            ("beta_FI", f.beta_fi),
-            ("beta_MD", f.beta_md),
-            ("beta_MI", f.beta_mi),
-        ];
-        for (field, v) in angles {
-            if !v.is_finite() {
-                return Err(invalid(field, v, "must be finite"));
+        for k in [3, 4, 5, 9, 10] {
+            if !read[k].is_finite() {
+                return Err(invalid(GEOMETRY_NAMES[k], read[k], "must be finite"));
             }
         }
         let geometry = RParam {

@@ -73,7 +73,7 @@ impl Robot {
     pub fn gravity_forces(&self, x: &Pose) -> Result<Joints, KinematicsError> {
         let (g, j) = self.gravity_pass(x)?;
         let jinv = invert(&j).ok_or(KinematicsError::Singular)?;
-        Ok(jinv.transpose() * g)
+        Ok(Joints(jinv.transpose() * g))
     }
 }
 

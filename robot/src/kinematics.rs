@@ -251,22 +251,24 @@ impl Robot {
     /// First violated limit, in the order actuators, spherical joints, universal joint.
     pub fn check_limits(&self, x: &Pose, ik: &Ik) -> Result<(), LimitViolation> {
         let lim = &self.limits;
-        for i in 0..4 {
+        for (i, range) in lim.actuators().iter().enumerate() {
             let q = ik.q[i];
-            if !(q >= lim.q_min[i]) {
-                return Err(LimitViolation::ActuatorMin {
+            if range.contains(q) {
+                continue;
+            }
+            return Err(if q > range.max {
+                LimitViolation::ActuatorMax {
                     actuator: i + 1,
                     q,
-                    min: lim.q_min[i],
-                });
-            }
-            if !(q <= lim.q_max[i]) {
-                return Err(LimitViolation::ActuatorMax {
+                    max: range.max,
+                }
+            } else {
+                LimitViolation::ActuatorMin {
                     actuator: i + 1,
                     q,
-                    max: lim.q_max[i],
-                });
-            }
+                    min: range.min,
+                }
+            });
         }
         for (l, &angle) in ik.spherical.iter().enumerate() {
             if !(angle < lim.spherical_max) {
@@ -315,7 +317,7 @@ impl Robot {
         let pts = Points::new(self);
         let mut x = *guess;
         let mut core = pts.core(&x)?;
-        let mut err = core.q - q;
+        let mut err = core.q - *q;
         let mut residual = err.amax();
         let mut iterations = 0;
         while residual > FK_TOLERANCE {
@@ -329,15 +331,15 @@ impl Robot {
             let Some(jinv) = invert(&core.jacobian(&x)) else {
                 return Err(KinematicsError::Singular);
             };
-            let step = jinv * err;
+            let step = jinv * err.0;
             let mut scale = 1.0;
             let mut accepted = false;
             // Halving keeps Newton from jumping to the other assembly mode
             // near a Type II singularity.
             for _ in 0..12 {
-                let trial = x - step * scale;
+                let trial = x - Pose(step * scale);
                 if let Ok(tcore) = pts.core(&trial) {
-                    let terr = tcore.q - q;
+                    let terr = tcore.q - *q;
                     let tres = terr.amax();
                     if tres.is_finite() && (tres < residual || tres <= FK_TOLERANCE) {
                         x = trial;

@@ -19,10 +19,9 @@ mod map;
 mod mass;
 mod omega;
 
-/// Pose `X = [x_m, z_m, theta, psi]` (m, m, rad, rad).
-pub type Pose = Vector4<f64>;
-/// Actuator lengths `q_ind = [q13, q23, q33, q42]` (m), also actuator forces (N).
-pub type Joints = Vector4<f64>;
+mod coordinates;
+
+pub use coordinates::{JointRange, Joints, Pose, GEOMETRY_NAMES, POSE_AXES, WRENCH_AXES};
 
 pub use ad::{Dual4, Jet2, Real};
 #[doc(hidden)]
@@ -35,7 +34,7 @@ pub use kinematics::{
     angles_from_rotation, det4, rotation, FkSolution, Ik, KinematicsError, LimitViolation, Passive,
     DET_SINGULAR, FK_MAX_ITERATIONS, FK_TOLERANCE,
 };
-pub use map::{GridAxis, MapCell, MapError, POSE_NAMES};
+pub use map::{GridAxis, MapCell, MapError};
 pub use mass::{BodyInertia, MassProperties};
 pub use omega::{
     adjugate, omega_from_jacobian, omega_from_twists, OmegaReport, OutputTwist, Screw, M_PA,

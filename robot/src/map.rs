@@ -24,9 +24,6 @@ impl GridAxis {
     }
 }
 
-/// Names of the pose coordinates, as the map's CSV header uses them.
-pub const POSE_NAMES: [&str; 4] = ["x", "z", "theta", "psi"];
-
 /// One grid point of a map.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct MapCell {
@@ -165,7 +162,7 @@ mod tests {
             max: 0.80,
             steps: 3,
         };
-        let cells = r.omega_map(&Pose::new(0.0, 0.75, 0.0, 0.0), a, b).unwrap();
+        let cells = r.omega_map(&Pose::NEUTRAL, a, b).unwrap();
         assert_eq!(cells.len(), 41 * 3);
         assert_eq!((cells[42].i, cells[42].j), (1, 1));
         assert!((cells[42].x[3] - a.value(1)).abs() < 1e-15 && cells[42].x[1] == 0.75);

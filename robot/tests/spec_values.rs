@@ -17,7 +17,7 @@ struct Check {
 fn checks() -> [Check; 3] {
     [
         Check {
-            x: Pose::new(0.0, 0.75, 0.0, 0.0),
+            x: Pose::NEUTRAL,
             q: [0.756637, 0.801115, 0.795299, 0.750000],
             omega: [21.262, 39.323, 17.699, 18.061, 3.564, 21.624],
             det_j: 0.007569,
@@ -83,7 +83,7 @@ fn q_ind_omega_and_det_j_match_the_spec() {
 #[test]
 fn passive_joints_at_neutral_match_the_spec() {
     let r = Robot::paper();
-    let ik = r.ik(&Pose::new(0.0, 0.75, 0.0, 0.0)).unwrap();
+    let ik = r.ik(&Pose::NEUTRAL).unwrap();
     let want = [82.405, 90.000, 107.081, 101.651, 76.996, 104.565, 0.0];
     for (k, (got, want)) in ik.passive.to_array().iter().zip(want).enumerate() {
         assert!(
@@ -104,7 +104,7 @@ fn passive_joints_at_neutral_match_the_spec() {
 #[test]
 fn gravity_compensation_matches_the_spec() {
     let r = Robot::paper();
-    let tau = r.gravity_forces(&Pose::new(0.0, 0.75, 0.0, 0.0)).unwrap();
+    let tau = r.gravity_forces(&Pose::NEUTRAL).unwrap();
     let want = [-36.578, -29.916, -24.490, 231.922];
     for k in 0..4 {
         assert!((tau[k] - want[k]).abs() <= 5e-4, "tau_g[{k}] = {}", tau[k]);
@@ -174,7 +174,7 @@ fn bad_geometry_is_rejected_with_the_field_named() {
 fn limit_check_names_the_violated_limit() {
     let r = Robot::paper();
     let check = |x: Pose| r.check_limits(&x, &r.ik(&x).unwrap());
-    assert_eq!(check(Pose::new(0.0, 0.75, 0.0, 0.0)), Ok(()));
+    assert_eq!(check(Pose::NEUTRAL), Ok(()));
     match check(Pose::new(0.0, 0.55, 0.0, 0.0)) {
         Err(LimitViolation::ActuatorMin { actuator, .. }) => assert_eq!(actuator, 1),
         other => panic!("{other:?}"),
@@ -227,19 +227,16 @@ fn non_finite_input_is_an_error_not_a_nan() {
     );
     assert!(r.dynamics(&nan, &Pose::zeros()).is_err());
     assert!(r
-        .dynamics(
-            &Pose::new(0.0, 0.75, 0.0, 0.0),
-            &Pose::new(0.0, f64::INFINITY, 0.0, 0.0)
-        )
+        .dynamics(&Pose::NEUTRAL, &Pose::new(0.0, f64::INFINITY, 0.0, 0.0))
         .is_err());
-    let q = r.ik(&Pose::new(0.0, 0.75, 0.0, 0.0)).unwrap().q;
+    let q = r.ik(&Pose::NEUTRAL).unwrap().q;
     assert_eq!(r.fk(&q, &nan).unwrap_err(), KinematicsError::NonFinite);
 }
 
 #[test]
 fn unreachable_q_fails_cleanly() {
     let r = Robot::paper();
-    let guess = Pose::new(0.0, 0.75, 0.0, 0.0);
+    let guess = Pose::NEUTRAL;
     // Leg lengths no platform can take: limb 1 far longer than the others allow.
     let q = robot::Joints::new(2.5, 0.70, 0.70, 0.75);
     match r.fk(&q, &guess) {
@@ -274,12 +271,12 @@ fn huge_finite_input_is_rejected_not_propagated_as_nan() {
     assert_eq!(r.ik(&x).unwrap_err(), KinematicsError::Degenerate);
     assert!(r.dynamics(&x, &Pose::zeros()).is_err());
     assert!(r.gravity_forces(&x).is_err());
-    let x0 = Pose::new(0.0, 0.75, 0.0, 0.0);
+    let x0 = Pose::NEUTRAL;
     assert_eq!(
         r.dynamics(&x0, &Pose::new(0.0, 0.0, 1e200, 1e200))
             .unwrap_err(),
         KinematicsError::NonFinite
     );
     let q = robot::Joints::new(1e300, 0.7, 0.7, 0.75);
-    assert!(r.fk(&q, &Pose::new(0.0, 0.75, 0.0, 0.0)).is_err());
+    assert!(r.fk(&q, &Pose::NEUTRAL).is_err());
 }

@@ -15,14 +15,14 @@ use harness::plot::{write_png, PlotError};
 use plotters::prelude::*;
 use robot::{
     GeometryError, GridAxis, Joints, KinematicsError, LimitViolation, MapCell, MapError, Pose,
-    Robot, M_PA, POSE_NAMES,
+    Robot, M_PA, POSE_AXES,
 };
 use serde_json::{json, Value};
 
 /// The paper's Table A.1 singularity threshold, used as the map's default contour.
-const DEFAULT_OMEGA_LIM_DEG: f64 = 2.0;
+const DEFAULT_OMEGA_LIM_DEG: f64 = controller::params::OMEGA_LIM_DEG_PAPER;
 /// The spec's neutral pose, the default FK guess and fixed pose of a map.
-const NEUTRAL: [f64; 4] = [0.0, 0.75, 0.0, 0.0];
+const NEUTRAL: [f64; 4] = Pose::NEUTRAL.to_array();
 
 #[derive(clap::Args)]
 pub struct Args {
@@ -167,7 +167,7 @@ fn finite(s: &str) -> Result<f64, String> {
 }
 
 fn coord(s: &str) -> Result<usize, String> {
-    POSE_NAMES
+    POSE_AXES
         .iter()
         .position(|n| n.eq_ignore_ascii_case(s.trim()))
         .ok_or_else(|| format!("`{s}` is not a pose coordinate (x, z, theta, psi)"))
@@ -445,7 +445,7 @@ impl Ctx {
             print_json(&json!({
                 "csv": m.csv.display().to_string(),
                 "png": if m.no_png { Value::Null } else { json!(m.png.display().to_string()) },
-                "x_axis": POSE_NAMES[a.coord], "y_axis": POSE_NAMES[b.coord],
+                "x_axis": POSE_AXES[a.coord], "y_axis": POSE_AXES[b.coord],
                 "x_range": [a.min, a.max], "y_range": [b.min, b.max],
                 "resolution": [a.steps, b.steps],
                 "at": at.as_slice(),
@@ -460,9 +460,9 @@ impl Ctx {
         } else {
             println!(
                 "map        min Omega over {} ({} samples) x {} ({} samples), others at {}",
-                POSE_NAMES[a.coord],
+                POSE_AXES[a.coord],
                 a.steps,
-                POSE_NAMES[b.coord],
+                POSE_AXES[b.coord],
                 b.steps,
                 fmt_pose(&at)
             );
@@ -783,7 +783,7 @@ fn render(
     let fixed: Vec<String> = (0..4)
         .filter(|&k| k != a.coord && k != b.coord)
         .map(|k| match k {
-            0 | 1 => format!("{} = {:.3} m", POSE_NAMES[k], at[k]),
+            0 | 1 => format!("{} = {:.3} m", POSE_AXES[k], at[k]),
             _ => format!(
                 "{} = {:.1}°",
                 if k == 2 { "θ" } else { "ψ" },
@@ -793,8 +793,8 @@ fn render(
         .collect();
     let title = format!(
         "min Ω (deg) over {} × {}, {}",
-        POSE_NAMES[a.coord],
-        POSE_NAMES[b.coord],
+        POSE_AXES[a.coord],
+        POSE_AXES[b.coord],
         fixed.join(", ")
     );
     let mut chart = ChartBuilder::on(&main)

@@ -50,10 +50,10 @@ impl Gravity {
         match self {
             Gravity::Fixed(g) => Some(*g),
             Gravity::Model(r) => {
-                let qv = robot::Vector4::from(q);
-                let fk = r.fk(&qv, &robot::Vector4::from(guess)).ok()?;
-                let tau = r.gravity_forces(&fk.x).ok()?;
-                let t = [tau[0], tau[1], tau[2], tau[3]];
+                let fk = r
+                    .fk(&robot::Joints::from(q), &robot::Pose::from(guess))
+                    .ok()?;
+                let t = r.gravity_forces(&fk.x).ok()?.to_array();
                 t.iter().all(|v| v.is_finite()).then_some(t)
             }
         }

@@ -19,8 +19,8 @@ use crate::units::{
 };
 use crate::Variable;
 
-/// The neutral pose `[0, 0.75, 0, 0]` of the spec, start value of the pose inputs.
-pub const NEUTRAL_POSE: [f64; 4] = [0.0, 0.75, 0.0, 0.0];
+/// The neutral pose of the spec, start value of the pose inputs.
+const NEUTRAL_POSE: [f64; 4] = robot::Pose::NEUTRAL.to_array();
 
 fn defaults() -> Params {
     Params::default()
