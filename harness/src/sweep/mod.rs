@@ -5,7 +5,9 @@
 //! job arrays and their merge; the loss-of-control map.
 
 pub mod map;
+pub mod shards;
 pub mod spec;
+pub mod stage;
 
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -39,6 +41,18 @@ pub enum SweepError {
     },
     #[error("merge: {0}")]
     Merge(String),
+    #[error("{path}, line {line}: {message}")]
+    Rows {
+        path: PathBuf,
+        line: usize,
+        message: String,
+    },
+    #[error("{missing} of {total} runs missing: {runs}")]
+    Incomplete {
+        missing: usize,
+        total: usize,
+        runs: String,
+    },
     #[error(transparent)]
     Report(#[from] report::ReportError),
 }
@@ -230,6 +244,13 @@ pub fn run_one(spec: &SweepSpec, index: usize) -> Result<Row, SweepError> {
     })
 }
 
+/// The run indices of `shard` (every run without one).
+pub fn shard_runs(spec: &SweepSpec, shard: Option<Shard>) -> Vec<usize> {
+    (0..spec.runs())
+        .filter(|i| shard.is_none_or(|s| i % s.count == s.part))
+        .collect()
+}
+
 /// Runs the runs of `shard` (all without one) on `jobs` threads; rows in run order.
 pub fn run_sweep(
     spec: &SweepSpec,
@@ -237,9 +258,20 @@ pub fn run_sweep(
     shard: Option<Shard>,
     progress: &(dyn Fn(usize, usize) + Sync),
 ) -> Result<Vec<Row>, SweepError> {
-    let indices: Vec<usize> = (0..spec.runs())
-        .filter(|i| shard.is_none_or(|s| i % s.count == s.part))
-        .collect();
+    run_runs(spec, &shard_runs(spec, shard), jobs, &|_| {}, progress)
+        .into_iter()
+        .collect()
+}
+
+/// Runs `indices` on `jobs` threads, handing each finished row to `on_row`
+/// as it comes (in completion order); the results in the order of `indices`.
+pub fn run_runs(
+    spec: &SweepSpec,
+    indices: &[usize],
+    jobs: usize,
+    on_row: &(dyn Fn(&Row) + Sync),
+    progress: &(dyn Fn(usize, usize) + Sync),
+) -> Vec<Result<Row, SweepError>> {
     let next = AtomicUsize::new(0);
     let done = AtomicUsize::new(0);
     let results: Mutex<Vec<Option<Result<Row, SweepError>>>> =
@@ -253,6 +285,9 @@ pub fn run_sweep(
                     break;
                 }
                 let r = run_one(spec, indices[k]);
+                if let Ok(row) = &r {
+                    on_row(row);
+                }
                 results.lock().unwrap_or_else(|e| e.into_inner())[k] = Some(r);
                 progress(done.fetch_add(1, Ordering::Relaxed) + 1, indices.len());
             });
@@ -266,84 +301,20 @@ pub fn run_sweep(
         .collect()
 }
 
-/// Writes the rows as CSV (header from the spec).
-pub fn write_rows(spec: &SweepSpec, rows: &[Row], path: &Path) -> Result<(), SweepError> {
+/// The rows as CSV text (header from the spec).
+pub fn rows_text(spec: &SweepSpec, rows: &[Row]) -> String {
     let mut text = header(spec);
     text.push('\n');
     for r in rows {
         text.push_str(&r.fields.join(","));
         text.push('\n');
     }
-    std::fs::write(path, text).map_err(|e| SweepError::Io {
-        path: path.to_path_buf(),
-        message: e.to_string(),
-    })
+    text
 }
 
-/// Joins shard files: same header, no run twice, rows sorted by run index;
-/// with `expected` runs, every index 0..expected must be present.
-pub fn merge(paths: &[PathBuf], expected: Option<usize>) -> Result<String, SweepError> {
-    let mut header: Option<String> = None;
-    let mut rows: Vec<(usize, String)> = Vec::new();
-    for p in paths {
-        let text = std::fs::read_to_string(p).map_err(|e| SweepError::Io {
-            path: p.clone(),
-            message: e.to_string(),
-        })?;
-        let mut lines = text.lines();
-        let h = lines
-            .next()
-            .ok_or_else(|| SweepError::Merge(format!("{} is empty", p.display())))?;
-        match &header {
-            None => header = Some(h.to_string()),
-            Some(h0) if h0 != h => {
-                return Err(SweepError::Merge(format!(
-                    "{} has another header than {}",
-                    p.display(),
-                    paths[0].display()
-                )))
-            }
-            _ => {}
-        }
-        for (n, l) in lines.enumerate() {
-            if l.trim().is_empty() {
-                continue;
-            }
-            let idx: usize = l
-                .split(',')
-                .next()
-                .and_then(|f| f.parse().ok())
-                .ok_or_else(|| {
-                    SweepError::Merge(format!("{}, line {}: no run index", p.display(), n + 2))
-                })?;
-            rows.push((idx, l.to_string()));
-        }
-    }
-    rows.sort_by_key(|r| r.0);
-    for w in rows.windows(2) {
-        if w[0].0 == w[1].0 {
-            return Err(SweepError::Merge(format!("run {} appears twice", w[0].0)));
-        }
-    }
-    if let Some(n) = expected {
-        let missing: Vec<usize> = (0..n)
-            .filter(|i| rows.binary_search_by_key(i, |r| r.0).is_err())
-            .collect();
-        if !missing.is_empty() {
-            return Err(SweepError::Merge(format!(
-                "{} of {n} runs missing (first: {})",
-                missing.len(),
-                missing[0]
-            )));
-        }
-    }
-    let mut out = header.unwrap_or_default();
-    out.push('\n');
-    for (_, l) in rows {
-        out.push_str(&l);
-        out.push('\n');
-    }
-    Ok(out)
+/// Writes the rows as CSV, atomically (a reader sees the old file or all of it).
+pub fn write_rows(spec: &SweepSpec, rows: &[Row], path: &Path) -> Result<(), SweepError> {
+    shards::write_atomic(path, &rows_text(spec, rows))
 }
 
 /// Parses a rows CSV back (for the map after a merge).

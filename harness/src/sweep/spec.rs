@@ -51,7 +51,7 @@ pub struct RandomParam {
 }
 
 /// A parsed, checked sweep.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct SweepSpec {
     pub name: String,
     pub stop_time: f64,
