@@ -33,6 +33,10 @@ RUSTDOCFLAGS="-D warnings" cargo doc --workspace --no-deps
 echo "== building and packaging every FMU into dist/"
 cargo xtask dist
 
+echo "== starting the local one-node Slurm cluster (the sweep's Slurm tests submit to it)"
+bash scripts/slurm-up.sh
+trap 'bash scripts/slurm-down.sh' EXIT
+
 echo "== Rust tests (with the ones that need dist/, built above)"
 cargo test --workspace --release --no-fail-fast -- --include-ignored
 

@@ -174,11 +174,34 @@ fn merge_rejects_duplicates_and_gaps_and_specs_are_checked() {
             .output()
             .unwrap()
     };
-    let o = run(&["sweep", "merge", "a.csv", "b.csv", "--out", "o.csv"]);
+    let o = run(&[
+        "sweep",
+        "merge",
+        "a.csv",
+        "b.csv",
+        "--out",
+        "o.csv",
+        "--partial",
+    ]);
     assert!(
         !o.status.success() && String::from_utf8_lossy(&o.stderr).contains("run 1 appears twice")
     );
-    let o = run(&["sweep", "merge", "a.csv", "c.csv", "--out", "o.csv"]);
+    // Without the spec nothing says the set is complete: refused unless partial.
+    let o = run(&["sweep", "merge", "a.csv", "--out", "o.csv"]);
+    assert!(
+        !o.status.success() && String::from_utf8_lossy(&o.stderr).contains("--spec"),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let o = run(&[
+        "sweep",
+        "merge",
+        "a.csv",
+        "c.csv",
+        "--out",
+        "o.csv",
+        "--partial",
+    ]);
     assert!(!o.status.success() && String::from_utf8_lossy(&o.stderr).contains("another header"));
     std::fs::write(
         d.join("bad.toml"),

@@ -6,6 +6,7 @@
 
 pub mod map;
 pub mod shards;
+pub mod slurm;
 pub mod spec;
 pub mod stage;
 
