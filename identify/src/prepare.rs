@@ -198,12 +198,12 @@ fn rigid_forces(
     let (_, j) = model.q_and_jacobian(x).ok()?;
     let lu = j.lu();
     let xd = lu.solve(qd)?;
-    let d = model.dynamics(x, &xd).ok()?;
+    let d = model.dynamics(x, &Pose::from(xd)).ok()?;
     let xdd = lu.solve(&(qdd - d.actuator_bias))?;
     let w = d.mass * xdd + d.coriolis + d.gravity;
     let jt: Matrix4<f64> = j.transpose();
     let tau = jt.lu().solve(&w)?;
-    Some((tau, omega_from_jacobian(&j).min))
+    Some((Joints::from(tau), omega_from_jacobian(&j).min))
 }
 
 /// Prepare one log.
@@ -451,5 +451,5 @@ fn prepare_segment(
 /// FK is available: the paper's neutral pose (the platform level at mid
 /// height; Newton converges from it for lengths inside the strokes).
 fn neutral_guess(_robot: &Robot) -> Pose {
-    Pose::from(plant::NEUTRAL_POSE)
+    Pose::NEUTRAL
 }

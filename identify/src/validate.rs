@@ -131,7 +131,7 @@ pub fn replay(log: &DriveLog, drives: &Drives) -> Result<Replay, String> {
         .x_mocap
         .or(t0.x_lab)
         .map(Pose::from)
-        .unwrap_or(Pose::from(plant::NEUTRAL_POSE));
+        .unwrap_or(Pose::NEUTRAL);
     let x0 = robot
         .fk(&q0, &guess)
         .map_err(|e| format!("start pose: {e}"))?
@@ -199,7 +199,7 @@ pub fn replay(log: &DriveLog, drives: &Drives) -> Result<Replay, String> {
                 let up1 = (reference - ref_prev * k1 - q_prev * (1.0 - k1)) / h;
                 let u = (up1 - up1_prev * k2 - v * (1.0 - k2)) / h;
                 up1_prev = up1;
-                u
+                u.0
             }
             ControllerLaw::Pdg { kp, kd } => {
                 let g = match robot.fk(&q, &pose_guess) {

@@ -112,7 +112,7 @@ pub fn simulate(drives: Drives, seconds: f64) -> Run {
         let r = Joints::from_fn(|i, _| q0[i] + reference(i, t));
         let v = (q - q_prev) / T_S;
         let up1 = (r - ref_prev * K1 - q_prev * (1.0 - K1)) / T_S;
-        let u: Vector4<f64> = (up1 - up1_prev * K2 - v * (1.0 - K2)) / T_S;
+        let u: Joints = (up1 - up1_prev * K2 - v * (1.0 - K2)) / T_S;
         up1_prev = up1;
         ref_prev = r;
         q_prev = q;
