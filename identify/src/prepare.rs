@@ -38,11 +38,11 @@ impl Default for Settings {
             cutoff_hz: 5.0,
             guard: 15,
             saturation_fraction: 0.98,
-            min_omega_deg: 1.5,
+            min_omega_deg: 5.0,
             mocap_tolerance: (0.010, 3f64.to_radians()),
             slide_counts_per_tick: 1.0,
             stick_guard: 15,
-            stuck_ticks: 20,
+            stuck_ticks: 10,
         }
     }
 }
