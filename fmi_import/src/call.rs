@@ -186,24 +186,40 @@ pub(crate) unsafe fn owned_strings(ptrs: Vec<*const c_char>) -> Vec<String> {
 }
 
 /// The table of a standard's C functions, loaded from the binary: required
-/// functions are an error when missing, optional ones `None`. The symbol
-/// types must follow the standard's `fmi*FunctionTypes.h`.
+/// functions are an error when missing, optional ones `None`. Each line
+/// names a field and a function of `fmi_abi::<standard>::symbol`, which
+/// gives both the symbol's name and its C type.
 macro_rules! api_table {
-    (required { $($name:ident : $sym:literal => fn($($arg:ty),*) $(-> $ret:ty)?;)* }
-     optional { $($oname:ident : $osym:literal => fn($($oarg:ty),*) $(-> $oret:ty)?;)* }) => {
+    ($std:ident;
+     required { $($name:ident : $sym:ident;)* }
+     optional { $($oname:ident : $osym:ident;)* }) => {
         pub(crate) struct Api {
-            $(pub $name: unsafe extern "C" fn($($arg),*) $(-> $ret)?,)*
-            $(pub $oname: Option<unsafe extern "C" fn($($oarg),*) $(-> $oret)?>,)*
+            $(pub $name: <fmi_abi::$std::symbol::$sym as fmi_abi::Function>::Type,)*
+            $(pub $oname: Option<<fmi_abi::$std::symbol::$osym as fmi_abi::Function>::Type>,)*
             _lib: Arc<Library>,
         }
         impl Api {
             pub(crate) fn load(lib: Arc<Library>, binary: &Path) -> Result<Api> {
-                // SAFETY: the symbol types follow the standard's fmi*FunctionTypes.h.
+                use fmi_abi::Function;
+                // SAFETY: each symbol is read with its type from fmi_abi,
+                // the standard's fmi*FunctionTypes.h; `_lib` keeps the
+                // library loaded as long as the pointers are held.
                 unsafe {
                     Ok(Api {
-                        $($name: *lib.get::<unsafe extern "C" fn($($arg),*) $(-> $ret)?>(concat!($sym, "\0").as_bytes())
-                            .map_err(|_| Error::MissingSymbol { binary: binary.to_path_buf(), symbol: $sym })?,)*
-                        $($oname: lib.get::<unsafe extern "C" fn($($oarg),*) $(-> $oret)?>(concat!($osym, "\0").as_bytes()).ok().map(|s| *s),)*
+                        $($name: *lib
+                            .get::<<fmi_abi::$std::symbol::$sym as Function>::Type>(
+                                fmi_abi::$std::symbol::$sym::NAME.to_bytes_with_nul(),
+                            )
+                            .map_err(|_| Error::MissingSymbol {
+                                binary: binary.to_path_buf(),
+                                symbol: stringify!($sym),
+                            })?,)*
+                        $($oname: lib
+                            .get::<<fmi_abi::$std::symbol::$osym as Function>::Type>(
+                                fmi_abi::$std::symbol::$osym::NAME.to_bytes_with_nul(),
+                            )
+                            .ok()
+                            .map(|s| *s),)*
                         _lib: lib,
                     })
                 }

@@ -1,9 +1,13 @@
 //! FMI 2.0 Co-Simulation: the C API table and a safe instance over it.
 
-use std::ffi::{c_char, c_int, c_uint, c_void, CString};
+use std::ffi::{c_char, c_int, c_void, CString};
 use std::path::Path;
 use std::sync::Arc;
 
+use fmi_abi::fmi2::{
+    fmi2Boolean, fmi2CallbackFunctions, fmi2CoSimulation, fmi2Component, fmi2False,
+    fmi2LastSuccessfulTime, fmi2Status, fmi2Terminated, fmi2ValueReference,
+};
 use libloading::Library;
 
 use crate::call::{api_table, c_string, owned_strings, Calls};
@@ -12,21 +16,8 @@ use crate::logging::{deliver_to_env, LogContext};
 use crate::status::Status;
 use crate::{DoStepOutcome, StepEnd};
 
-type Component = *mut c_void;
-type Vr = c_uint;
-type Fmi2Boolean = c_int;
-
-type Logger =
-    unsafe extern "C" fn(*mut c_void, *const c_char, c_int, *const c_char, *const c_char, ...);
-
-#[repr(C)]
-pub(crate) struct CallbackFunctions {
-    logger: Logger,
-    allocate_memory: unsafe extern "C" fn(usize, usize) -> *mut c_void,
-    free_memory: unsafe extern "C" fn(*mut c_void),
-    step_finished: Option<unsafe extern "C" fn(*mut c_void, c_int)>,
-    component_environment: *mut c_void,
-}
+type Component = fmi2Component;
+type Vr = fmi2ValueReference;
 
 unsafe extern "C" {
     fn fmi_import_fmi2_logger(
@@ -56,38 +47,36 @@ extern "C" fn fmi_import_fmi2_deliver(
 }
 
 api_table! {
+    fmi2;
     required {
-        instantiate: "fmi2Instantiate" => fn(*const c_char, c_int, *const c_char, *const c_char, *const CallbackFunctions, Fmi2Boolean, Fmi2Boolean) -> Component;
-        free_instance: "fmi2FreeInstance" => fn(Component);
-        setup_experiment: "fmi2SetupExperiment" => fn(Component, Fmi2Boolean, f64, f64, Fmi2Boolean, f64) -> c_int;
-        enter_initialization_mode: "fmi2EnterInitializationMode" => fn(Component) -> c_int;
-        exit_initialization_mode: "fmi2ExitInitializationMode" => fn(Component) -> c_int;
-        terminate: "fmi2Terminate" => fn(Component) -> c_int;
-        reset: "fmi2Reset" => fn(Component) -> c_int;
-        get_real: "fmi2GetReal" => fn(Component, *const Vr, usize, *mut f64) -> c_int;
-        get_integer: "fmi2GetInteger" => fn(Component, *const Vr, usize, *mut c_int) -> c_int;
-        get_boolean: "fmi2GetBoolean" => fn(Component, *const Vr, usize, *mut Fmi2Boolean) -> c_int;
-        get_string: "fmi2GetString" => fn(Component, *const Vr, usize, *mut *const c_char) -> c_int;
-        set_real: "fmi2SetReal" => fn(Component, *const Vr, usize, *const f64) -> c_int;
-        set_integer: "fmi2SetInteger" => fn(Component, *const Vr, usize, *const c_int) -> c_int;
-        set_boolean: "fmi2SetBoolean" => fn(Component, *const Vr, usize, *const Fmi2Boolean) -> c_int;
-        set_string: "fmi2SetString" => fn(Component, *const Vr, usize, *const *const c_char) -> c_int;
-        do_step: "fmi2DoStep" => fn(Component, f64, f64, Fmi2Boolean) -> c_int;
+        instantiate: fmi2Instantiate;
+        free_instance: fmi2FreeInstance;
+        setup_experiment: fmi2SetupExperiment;
+        enter_initialization_mode: fmi2EnterInitializationMode;
+        exit_initialization_mode: fmi2ExitInitializationMode;
+        terminate: fmi2Terminate;
+        reset: fmi2Reset;
+        get_real: fmi2GetReal;
+        get_integer: fmi2GetInteger;
+        get_boolean: fmi2GetBoolean;
+        get_string: fmi2GetString;
+        set_real: fmi2SetReal;
+        set_integer: fmi2SetInteger;
+        set_boolean: fmi2SetBoolean;
+        set_string: fmi2SetString;
+        do_step: fmi2DoStep;
     }
     optional {
-        set_debug_logging: "fmi2SetDebugLogging" => fn(Component, Fmi2Boolean, usize, *const *const c_char) -> c_int;
-        get_fmu_state: "fmi2GetFMUstate" => fn(Component, *mut *mut c_void) -> c_int;
-        set_fmu_state: "fmi2SetFMUstate" => fn(Component, *mut c_void) -> c_int;
-        free_fmu_state: "fmi2FreeFMUstate" => fn(Component, *mut *mut c_void) -> c_int;
-        get_boolean_status: "fmi2GetBooleanStatus" => fn(Component, c_int, *mut Fmi2Boolean) -> c_int;
-        get_real_status: "fmi2GetRealStatus" => fn(Component, c_int, *mut f64) -> c_int;
+        set_debug_logging: fmi2SetDebugLogging;
+        get_fmu_state: fmi2GetFMUstate;
+        set_fmu_state: fmi2SetFMUstate;
+        free_fmu_state: fmi2FreeFMUstate;
+        get_boolean_status: fmi2GetBooleanStatus;
+        get_real_status: fmi2GetRealStatus;
     }
 }
 
-const CO_SIMULATION: c_int = 1;
 const BOOL_CHUNK: usize = 64;
-const STATUS_KIND_LAST_SUCCESSFUL_TIME: c_int = 2;
-const STATUS_KIND_TERMINATED: c_int = 3;
 
 /// A saved FMU state (fmi2GetFMUstate); free it with [`Instance2::free_fmu_state`]
 /// or leave it to fmi2FreeInstance.
@@ -100,7 +89,7 @@ pub struct Instance2 {
     component: Component,
     calls: Calls,
     // The FMU keeps a pointer to it for its whole life.
-    _callbacks: Box<CallbackFunctions>,
+    _callbacks: Box<fmi2CallbackFunctions>,
     /// Held while the instance lives when the FMU may be instantiated once per process.
     pub(crate) once: Option<crate::OnceGuard>,
     strings: Vec<CString>,
@@ -127,10 +116,10 @@ impl Instance2 {
         let name = cstr(args.name, "instance name")?;
         let guid = cstr(args.guid, "GUID")?;
         let uri = cstr(args.resource_uri, "resource location")?;
-        let callbacks = Box::new(CallbackFunctions {
-            logger: fmi_import_fmi2_logger,
-            allocate_memory: calloc,
-            free_memory: free,
+        let callbacks = Box::new(fmi2CallbackFunctions {
+            logger: Some(fmi_import_fmi2_logger),
+            allocate_memory: Some(calloc),
+            free_memory: Some(free),
             step_finished: None,
             component_environment: &*ctx as *const LogContext as *mut c_void,
         });
@@ -138,12 +127,12 @@ impl Instance2 {
         let component = unsafe {
             (api.instantiate)(
                 name.as_ptr(),
-                CO_SIMULATION,
+                fmi2CoSimulation,
                 guid.as_ptr(),
                 uri.as_ptr(),
                 &*callbacks,
-                args.visible as c_int,
-                args.logging_on as c_int,
+                args.visible as fmi2Boolean,
+                args.logging_on as fmi2Boolean,
             )
         };
         if component.is_null() {
@@ -172,7 +161,7 @@ impl Instance2 {
         let Some(f) = self.api.set_debug_logging else {
             return Ok(());
         };
-        let raw = unsafe { f(self.component, on as c_int, 0, std::ptr::null()) };
+        let raw = unsafe { f(self.component, on as fmi2Boolean, 0, std::ptr::null()) };
         self.calls.check(raw, "fmi2SetDebugLogging").map(|_| ())
     }
 
@@ -186,10 +175,10 @@ impl Instance2 {
         let raw = unsafe {
             (self.api.setup_experiment)(
                 self.component,
-                tolerance.is_some() as c_int,
+                tolerance.is_some() as fmi2Boolean,
                 tolerance.unwrap_or(0.0),
                 start,
-                stop.is_some() as c_int,
+                stop.is_some() as fmi2Boolean,
                 stop.unwrap_or(0.0),
             )
         };
@@ -235,7 +224,7 @@ impl Instance2 {
     fn get_values<T>(
         &mut self,
         function: &'static str,
-        f: unsafe extern "C" fn(Component, *const Vr, usize, *mut T) -> c_int,
+        f: unsafe extern "C" fn(Component, *const Vr, usize, *mut T) -> fmi2Status,
         vrs: &[u32],
         values: &mut [T],
     ) -> Result<()> {
@@ -249,7 +238,7 @@ impl Instance2 {
     fn set_values<T>(
         &mut self,
         function: &'static str,
-        f: unsafe extern "C" fn(Component, *const Vr, usize, *const T) -> c_int,
+        f: unsafe extern "C" fn(Component, *const Vr, usize, *const T) -> fmi2Status,
         vrs: &[u32],
         values: &[T],
     ) -> Result<()> {
@@ -280,7 +269,7 @@ impl Instance2 {
         self.calls.ensure_alive("fmi2GetBoolean")?;
         // fmi2Boolean is a C int: convert through a stack buffer, in chunks,
         // so that exchanging booleans allocates nothing.
-        let mut raw_values = [0 as Fmi2Boolean; BOOL_CHUNK];
+        let mut raw_values = [0 as fmi2Boolean; BOOL_CHUNK];
         for (vr, out) in vrs.chunks(BOOL_CHUNK).zip(values.chunks_mut(BOOL_CHUNK)) {
             let raw = unsafe {
                 (self.api.get_boolean)(
@@ -301,10 +290,10 @@ impl Instance2 {
     pub fn set_boolean(&mut self, vrs: &[u32], values: &[bool]) -> Result<()> {
         self.same_len("fmi2SetBoolean", vrs.len(), values.len())?;
         self.calls.ensure_alive("fmi2SetBoolean")?;
-        let mut raw_values = [0 as Fmi2Boolean; BOOL_CHUNK];
+        let mut raw_values = [0 as fmi2Boolean; BOOL_CHUNK];
         for (vr, inp) in vrs.chunks(BOOL_CHUNK).zip(values.chunks(BOOL_CHUNK)) {
             for (r, v) in raw_values.iter_mut().zip(inp) {
-                *r = Fmi2Boolean::from(*v);
+                *r = fmi2Boolean::from(*v);
             }
             let raw = unsafe {
                 (self.api.set_boolean)(self.component, vr.as_ptr(), vr.len(), raw_values.as_ptr())
@@ -340,18 +329,18 @@ impl Instance2 {
     /// early (at `last_successful_time` when it can say) or asks to terminate.
     pub fn do_step(&mut self, t: f64, h: f64, no_set_prior_state: bool) -> Result<DoStepOutcome> {
         self.calls.ensure_alive("fmi2DoStep")?;
-        let raw = unsafe { (self.api.do_step)(self.component, t, h, no_set_prior_state as c_int) };
+        let raw =
+            unsafe { (self.api.do_step)(self.component, t, h, no_set_prior_state as fmi2Boolean) };
         let status = Status::from_raw(raw);
         if status == Status::Discard {
-            let mut terminated: Fmi2Boolean = 0;
+            let mut terminated: fmi2Boolean = fmi2False;
             if let Some(f) = self.api.get_boolean_status {
-                unsafe { f(self.component, STATUS_KIND_TERMINATED, &mut terminated) };
+                unsafe { f(self.component, fmi2Terminated, &mut terminated) };
             }
             let mut last = f64::NAN;
             if let Some(f) = self.api.get_real_status {
-                if Status::from_raw(unsafe {
-                    f(self.component, STATUS_KIND_LAST_SUCCESSFUL_TIME, &mut last)
-                }) != Status::Ok
+                if Status::from_raw(unsafe { f(self.component, fmi2LastSuccessfulTime, &mut last) })
+                    != Status::Ok
                 {
                     last = f64::NAN;
                 }

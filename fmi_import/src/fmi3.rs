@@ -4,6 +4,7 @@ use std::ffi::{c_char, c_int, c_void, CString};
 use std::path::Path;
 use std::sync::Arc;
 
+use fmi_abi::fmi3::{fmi3Instance, fmi3Status, fmi3ValueReference};
 use libloading::Library;
 
 use crate::call::{api_table, c_string, owned_strings, Calls};
@@ -12,12 +13,8 @@ use crate::logging::{deliver_to_env, LogContext};
 use crate::status::Status;
 use crate::{DoStepOutcome, StepEnd};
 
-type Inst = *mut c_void;
-type Vr = u32;
-
-type LogMessage = unsafe extern "C" fn(*mut c_void, c_int, *const c_char, *const c_char);
-type IntermediateUpdate =
-    unsafe extern "C" fn(*mut c_void, f64, bool, bool, bool, bool, *mut bool, *mut f64);
+type Inst = fmi3Instance;
+type Vr = fmi3ValueReference;
 
 unsafe extern "C" fn log_message(
     env: *mut c_void,
@@ -30,47 +27,48 @@ unsafe extern "C" fn log_message(
 }
 
 api_table! {
+    fmi3;
     required {
-        instantiate: "fmi3InstantiateCoSimulation" => fn(*const c_char, *const c_char, *const c_char, bool, bool, bool, bool, *const Vr, usize, *mut c_void, Option<LogMessage>, Option<IntermediateUpdate>) -> Inst;
-        free_instance: "fmi3FreeInstance" => fn(Inst);
-        enter_initialization_mode: "fmi3EnterInitializationMode" => fn(Inst, bool, f64, f64, bool, f64) -> c_int;
-        exit_initialization_mode: "fmi3ExitInitializationMode" => fn(Inst) -> c_int;
-        terminate: "fmi3Terminate" => fn(Inst) -> c_int;
-        reset: "fmi3Reset" => fn(Inst) -> c_int;
-        get_float64: "fmi3GetFloat64" => fn(Inst, *const Vr, usize, *mut f64, usize) -> c_int;
-        set_float64: "fmi3SetFloat64" => fn(Inst, *const Vr, usize, *const f64, usize) -> c_int;
-        get_boolean: "fmi3GetBoolean" => fn(Inst, *const Vr, usize, *mut bool, usize) -> c_int;
-        set_boolean: "fmi3SetBoolean" => fn(Inst, *const Vr, usize, *const bool, usize) -> c_int;
-        get_string: "fmi3GetString" => fn(Inst, *const Vr, usize, *mut *const c_char, usize) -> c_int;
-        set_string: "fmi3SetString" => fn(Inst, *const Vr, usize, *const *const c_char, usize) -> c_int;
-        do_step: "fmi3DoStep" => fn(Inst, f64, f64, bool, *mut bool, *mut bool, *mut bool, *mut f64) -> c_int;
+        instantiate: fmi3InstantiateCoSimulation;
+        free_instance: fmi3FreeInstance;
+        enter_initialization_mode: fmi3EnterInitializationMode;
+        exit_initialization_mode: fmi3ExitInitializationMode;
+        terminate: fmi3Terminate;
+        reset: fmi3Reset;
+        get_float64: fmi3GetFloat64;
+        set_float64: fmi3SetFloat64;
+        get_boolean: fmi3GetBoolean;
+        set_boolean: fmi3SetBoolean;
+        get_string: fmi3GetString;
+        set_string: fmi3SetString;
+        do_step: fmi3DoStep;
     }
     optional {
-        set_debug_logging: "fmi3SetDebugLogging" => fn(Inst, bool, usize, *const *const c_char) -> c_int;
-        get_float32: "fmi3GetFloat32" => fn(Inst, *const Vr, usize, *mut f32, usize) -> c_int;
-        set_float32: "fmi3SetFloat32" => fn(Inst, *const Vr, usize, *const f32, usize) -> c_int;
-        get_int8: "fmi3GetInt8" => fn(Inst, *const Vr, usize, *mut i8, usize) -> c_int;
-        set_int8: "fmi3SetInt8" => fn(Inst, *const Vr, usize, *const i8, usize) -> c_int;
-        get_uint8: "fmi3GetUInt8" => fn(Inst, *const Vr, usize, *mut u8, usize) -> c_int;
-        set_uint8: "fmi3SetUInt8" => fn(Inst, *const Vr, usize, *const u8, usize) -> c_int;
-        get_int16: "fmi3GetInt16" => fn(Inst, *const Vr, usize, *mut i16, usize) -> c_int;
-        set_int16: "fmi3SetInt16" => fn(Inst, *const Vr, usize, *const i16, usize) -> c_int;
-        get_uint16: "fmi3GetUInt16" => fn(Inst, *const Vr, usize, *mut u16, usize) -> c_int;
-        set_uint16: "fmi3SetUInt16" => fn(Inst, *const Vr, usize, *const u16, usize) -> c_int;
-        get_int32: "fmi3GetInt32" => fn(Inst, *const Vr, usize, *mut i32, usize) -> c_int;
-        set_int32: "fmi3SetInt32" => fn(Inst, *const Vr, usize, *const i32, usize) -> c_int;
-        get_uint32: "fmi3GetUInt32" => fn(Inst, *const Vr, usize, *mut u32, usize) -> c_int;
-        set_uint32: "fmi3SetUInt32" => fn(Inst, *const Vr, usize, *const u32, usize) -> c_int;
-        get_int64: "fmi3GetInt64" => fn(Inst, *const Vr, usize, *mut i64, usize) -> c_int;
-        set_int64: "fmi3SetInt64" => fn(Inst, *const Vr, usize, *const i64, usize) -> c_int;
-        get_uint64: "fmi3GetUInt64" => fn(Inst, *const Vr, usize, *mut u64, usize) -> c_int;
-        set_uint64: "fmi3SetUInt64" => fn(Inst, *const Vr, usize, *const u64, usize) -> c_int;
-        enter_event_mode: "fmi3EnterEventMode" => fn(Inst) -> c_int;
-        enter_step_mode: "fmi3EnterStepMode" => fn(Inst) -> c_int;
-        update_discrete_states: "fmi3UpdateDiscreteStates" => fn(Inst, *mut bool, *mut bool, *mut bool, *mut bool, *mut bool, *mut f64) -> c_int;
-        get_fmu_state: "fmi3GetFMUState" => fn(Inst, *mut *mut c_void) -> c_int;
-        set_fmu_state: "fmi3SetFMUState" => fn(Inst, *mut c_void) -> c_int;
-        free_fmu_state: "fmi3FreeFMUState" => fn(Inst, *mut *mut c_void) -> c_int;
+        set_debug_logging: fmi3SetDebugLogging;
+        get_float32: fmi3GetFloat32;
+        set_float32: fmi3SetFloat32;
+        get_int8: fmi3GetInt8;
+        set_int8: fmi3SetInt8;
+        get_uint8: fmi3GetUInt8;
+        set_uint8: fmi3SetUInt8;
+        get_int16: fmi3GetInt16;
+        set_int16: fmi3SetInt16;
+        get_uint16: fmi3GetUInt16;
+        set_uint16: fmi3SetUInt16;
+        get_int32: fmi3GetInt32;
+        set_int32: fmi3SetInt32;
+        get_uint32: fmi3GetUInt32;
+        set_uint32: fmi3SetUInt32;
+        get_int64: fmi3GetInt64;
+        set_int64: fmi3SetInt64;
+        get_uint64: fmi3GetUInt64;
+        set_uint64: fmi3SetUInt64;
+        enter_event_mode: fmi3EnterEventMode;
+        enter_step_mode: fmi3EnterStepMode;
+        update_discrete_states: fmi3UpdateDiscreteStates;
+        get_fmu_state: fmi3GetFMUState;
+        set_fmu_state: fmi3SetFMUState;
+        free_fmu_state: fmi3FreeFMUState;
     }
 }
 
@@ -102,8 +100,9 @@ pub(crate) struct Instantiate3<'a> {
     pub early_return_allowed: bool,
 }
 
-type GetFn<T> = unsafe extern "C" fn(Inst, *const Vr, usize, *mut T, usize) -> c_int;
-type SetFn<T> = unsafe extern "C" fn(Inst, *const Vr, usize, *const T, usize) -> c_int;
+/// The shape of every `fmi3Get<Type>TYPE` / `fmi3Set<Type>TYPE` of a numeric or Boolean type.
+type GetFn<T> = unsafe extern "C" fn(Inst, *const Vr, usize, *mut T, usize) -> fmi3Status;
+type SetFn<T> = unsafe extern "C" fn(Inst, *const Vr, usize, *const T, usize) -> fmi3Status;
 
 /// `get_<type>` / `set_<type>` for one FMI 3.0 type. The API field is a
 /// function (required by this importer) or an `Option` of one (optional);

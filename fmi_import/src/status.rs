@@ -1,5 +1,17 @@
 //! The status codes FMI functions return (same numbering in FMI 2 and 3).
 
+use fmi_abi::fmi2::{fmi2Discard, fmi2Error, fmi2OK, fmi2Pending, fmi2Status, fmi2Warning};
+use fmi_abi::fmi3::{fmi3Discard, fmi3Error, fmi3Fatal, fmi3OK, fmi3Warning};
+
+// One decoding serves both standards because their numbering agrees.
+const _: () = assert!(
+    fmi2OK == fmi3OK
+        && fmi2Warning == fmi3Warning
+        && fmi2Discard == fmi3Discard
+        && fmi2Error == fmi3Error
+        && fmi_abi::fmi2::fmi2Fatal == fmi3Fatal
+);
+
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Status {
     Ok,
@@ -12,14 +24,17 @@ pub enum Status {
 }
 
 impl Status {
-    pub(crate) fn from_raw(raw: i32) -> Status {
+    /// A status as an FMU returned it (`fmi2Status` and `fmi3Status` are
+    /// numbered alike; only FMI 2 has `fmi2Pending`).
+    #[allow(non_upper_case_globals)] // the header's enumerator names as patterns
+    pub(crate) fn from_raw(raw: fmi2Status) -> Status {
         match raw {
-            0 => Status::Ok,
-            1 => Status::Warning,
-            2 => Status::Discard,
-            3 => Status::Error,
-            5 => Status::Pending,
-            // 4 and anything out of range: treat as the worst case.
+            fmi2OK => Status::Ok,
+            fmi2Warning => Status::Warning,
+            fmi2Discard => Status::Discard,
+            fmi2Error => Status::Error,
+            fmi2Pending => Status::Pending,
+            // fmi2Fatal and anything out of range: treat as the worst case.
             _ => Status::Fatal,
         }
     }

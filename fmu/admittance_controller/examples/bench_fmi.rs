@@ -12,7 +12,7 @@ use admittance_controller::__fmi2_exports::*;
 use admittance_controller::AdmittanceControllerFmu;
 use controller::robot::{Pose, Robot};
 use controller::{Controller, Inputs, Params};
-use fmu_export::fmi2::Fmi2CallbackFunctions;
+use fmu_export::fmi_abi::fmi2::fmi2CallbackFunctions;
 use fmu_export::Model;
 use model_description::tables::admittance_controller as t;
 use model_description::{Causality, VarType};
@@ -76,7 +76,7 @@ fn main() {
     let mut reals = vec![0.0; out_real.len()];
     let mut ints = vec![0; out_int.len()];
     let mut ext_pin = 0;
-    let cb = Fmi2CallbackFunctions {
+    let cb = fmi2CallbackFunctions {
         logger: None,
         allocate_memory: None,
         free_memory: None,

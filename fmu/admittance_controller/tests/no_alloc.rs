@@ -7,7 +7,7 @@ use std::ptr::{null, null_mut};
 use admittance_controller::__fmi2_exports::*;
 use admittance_controller::AdmittanceControllerFmu;
 use controller::robot::{Pose, Robot};
-use fmu_export::fmi2::Fmi2CallbackFunctions;
+use fmu_export::fmi_abi::fmi2::fmi2CallbackFunctions;
 use fmu_export::Model;
 use model_description::tables::admittance_controller as t;
 
@@ -16,7 +16,7 @@ static GLOBAL: alloc_count::CountingAllocator = alloc_count::CountingAllocator;
 
 #[test]
 fn do_step_with_avoidance_active_allocates_nothing() {
-    let cb = Fmi2CallbackFunctions {
+    let cb = fmi2CallbackFunctions {
         logger: None,
         allocate_memory: None,
         free_memory: None,

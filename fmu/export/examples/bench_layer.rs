@@ -8,7 +8,7 @@ use std::ffi::CString;
 use std::hint::black_box;
 use std::time::Instant;
 
-use fmu_export::fmi2::Fmi2CallbackFunctions;
+use fmu_export::fmi_abi::fmi2::fmi2CallbackFunctions;
 use fmu_export::model_description::tables::sampled_lag as t;
 use fmu_export::sampled_lag::SampledLag;
 use fmu_export::{Model, Values};
@@ -38,7 +38,7 @@ fn main() {
     }
 
     // Through the C API.
-    let cb = Fmi2CallbackFunctions {
+    let cb = fmi2CallbackFunctions {
         logger: None,
         allocate_memory: None,
         free_memory: None,

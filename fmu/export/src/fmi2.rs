@@ -3,56 +3,36 @@
 //! state machine in `instance`; [`crate::export_fmi!`] emits the
 //! `#[no_mangle] extern "C"` symbols that call these.
 
-use std::ffi::{c_char, c_int, c_void};
+use std::ffi::c_char;
 
+use fmi_abi::fmi2::{
+    fmi2Boolean, fmi2CallbackFunctions, fmi2CoSimulation, fmi2Component, fmi2FMUstate, fmi2False,
+    fmi2Integer, fmi2LastSuccessfulTime, fmi2ModelExchange, fmi2Real, fmi2Status, fmi2StatusKind,
+    fmi2String, fmi2Terminated, fmi2Type, fmi2TypesPlatform, fmi2Version,
+};
 use model_description::TableError;
 
 use crate::boundary::{guarded, with_instance};
 use crate::error::FmiError;
 use crate::instance::{Instance, State};
 use crate::lifecycle;
-pub use crate::logging::Fmi2Logger;
 use crate::logging::{early_error, Log, Sink, Status};
 use crate::registry::Kind;
 use crate::table::Table;
 use crate::Model;
 
-pub type Fmi2Component = *mut c_void;
-pub type Fmi2FmuState = *mut c_void;
-pub type Fmi2Status = c_int;
-
-/// `fmi2CallbackFunctions`.
-#[repr(C)]
-pub struct Fmi2CallbackFunctions {
-    pub logger: Option<Fmi2Logger>,
-    pub allocate_memory: Option<unsafe extern "C" fn(usize, usize) -> *mut c_void>,
-    pub free_memory: Option<unsafe extern "C" fn(*mut c_void)>,
-    pub step_finished: Option<unsafe extern "C" fn(*mut c_void, c_int)>,
-    pub component_environment: *mut c_void,
-}
-
-/// `fmi2Type`: the FMU kind requested at instantiation.
-pub const FMI2_MODEL_EXCHANGE: c_int = 0;
-pub const FMI2_CO_SIMULATION: c_int = 1;
-
-/// `fmi2StatusKind`.
-pub const FMI2_DO_STEP_STATUS: c_int = 0;
-pub const FMI2_PENDING_STATUS: c_int = 1;
-pub const FMI2_LAST_SUCCESSFUL_TIME: c_int = 2;
-pub const FMI2_TERMINATED: c_int = 3;
-
 const KIND: Kind = Kind::Fmi2Instance;
 
-fn st(s: Status) -> Fmi2Status {
-    s as Fmi2Status
+fn st(s: Status) -> fmi2Status {
+    s as fmi2Status
 }
 
 pub fn get_types_platform() -> *const c_char {
-    c"default".as_ptr()
+    fmi2TypesPlatform.as_ptr()
 }
 
 pub fn get_version() -> *const c_char {
-    c"2.0".as_ptr()
+    fmi2Version.as_ptr()
 }
 
 /// # Safety
@@ -60,14 +40,14 @@ pub fn get_version() -> *const c_char {
 #[allow(clippy::too_many_arguments)] // the standard's signature
 pub unsafe fn instantiate<M: Model>(
     table: &'static Result<Table, TableError>,
-    instance_name: *const c_char,
-    fmu_type: c_int,
-    guid: *const c_char,
-    _resource_location: *const c_char,
-    functions: *const Fmi2CallbackFunctions,
-    _visible: c_int,
-    logging_on: c_int,
-) -> Fmi2Component {
+    instance_name: fmi2String,
+    fmu_type: fmi2Type,
+    guid: fmi2String,
+    _resource_location: fmi2String,
+    functions: *const fmi2CallbackFunctions,
+    _visible: fmi2Boolean,
+    logging_on: fmi2Boolean,
+) -> fmi2Component {
     const F: &str = "fmi2Instantiate";
     guarded(std::ptr::null_mut(), || {
         if functions.is_null() {
@@ -86,8 +66,8 @@ pub unsafe fn instantiate<M: Model>(
         let Some(table) = lifecycle::valid_table(sink, name, F, table) else {
             return std::ptr::null_mut();
         };
-        if fmu_type != FMI2_CO_SIMULATION {
-            let what = if fmu_type == FMI2_MODEL_EXCHANGE {
+        if fmu_type != fmi2CoSimulation {
+            let what = if fmu_type == fmi2ModelExchange {
                 "Model Exchange"
             } else {
                 "an unknown fmuType"
@@ -109,18 +89,18 @@ pub unsafe fn instantiate<M: Model>(
 
 /// # Safety
 /// `c` as returned by [`instantiate`].
-pub unsafe fn free_instance<M: Model>(c: Fmi2Component) {
+pub unsafe fn free_instance<M: Model>(c: fmi2Component) {
     unsafe { lifecycle::free::<M>(c, KIND) }
 }
 
 /// # Safety
 /// FMI 2.0 contract.
 pub unsafe fn set_debug_logging<M: Model>(
-    c: Fmi2Component,
-    logging_on: c_int,
+    c: fmi2Component,
+    logging_on: fmi2Boolean,
     n_categories: usize,
-    categories: *const *const c_char,
-) -> Fmi2Status {
+    categories: *const fmi2String,
+) -> fmi2Status {
     const F: &str = "fmi2SetDebugLogging";
     let on = logging_on != 0;
     st(unsafe { lifecycle::set_debug_logging::<M>(c, KIND, F, on, n_categories, categories) })
@@ -129,13 +109,13 @@ pub unsafe fn set_debug_logging<M: Model>(
 /// # Safety
 /// FMI 2.0 contract.
 pub unsafe fn setup_experiment<M: Model>(
-    c: Fmi2Component,
-    _tolerance_defined: c_int,
-    _tolerance: f64,
-    start_time: f64,
-    stop_time_defined: c_int,
-    stop_time: f64,
-) -> Fmi2Status {
+    c: fmi2Component,
+    _tolerance_defined: fmi2Boolean,
+    _tolerance: fmi2Real,
+    start_time: fmi2Real,
+    stop_time_defined: fmi2Boolean,
+    stop_time: fmi2Real,
+) -> fmi2Status {
     const F: &str = "fmi2SetupExperiment";
     st(unsafe {
         with_instance::<M>(c, KIND, F, |inst| {
@@ -147,45 +127,45 @@ pub unsafe fn setup_experiment<M: Model>(
 
 /// # Safety
 /// FMI 2.0 contract.
-pub unsafe fn enter_initialization_mode<M: Model>(c: Fmi2Component) -> Fmi2Status {
+pub unsafe fn enter_initialization_mode<M: Model>(c: fmi2Component) -> fmi2Status {
     const F: &str = "fmi2EnterInitializationMode";
     st(unsafe { lifecycle::transition::<M>(c, KIND, F, Instance::enter_initialization_mode) })
 }
 
 /// # Safety
 /// FMI 2.0 contract.
-pub unsafe fn exit_initialization_mode<M: Model>(c: Fmi2Component) -> Fmi2Status {
+pub unsafe fn exit_initialization_mode<M: Model>(c: fmi2Component) -> fmi2Status {
     const F: &str = "fmi2ExitInitializationMode";
     st(unsafe { lifecycle::transition::<M>(c, KIND, F, Instance::exit_initialization_mode) })
 }
 
 /// # Safety
 /// FMI 2.0 contract.
-pub unsafe fn terminate<M: Model>(c: Fmi2Component) -> Fmi2Status {
+pub unsafe fn terminate<M: Model>(c: fmi2Component) -> fmi2Status {
     st(unsafe { lifecycle::transition::<M>(c, KIND, "fmi2Terminate", Instance::terminate) })
 }
 
 /// # Safety
 /// FMI 2.0 contract.
-pub unsafe fn reset<M: Model>(c: Fmi2Component) -> Fmi2Status {
+pub unsafe fn reset<M: Model>(c: fmi2Component) -> fmi2Status {
     st(unsafe { lifecycle::reset::<M>(c, KIND, "fmi2Reset") })
 }
 
 /// # Safety
 /// FMI 2.0 contract.
-pub unsafe fn get_fmu_state<M: Model>(c: Fmi2Component, state: *mut Fmi2FmuState) -> Fmi2Status {
+pub unsafe fn get_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
     st(unsafe { lifecycle::get_state::<M>(c, KIND, "fmi2GetFMUstate", state) })
 }
 
 /// # Safety
 /// FMI 2.0 contract.
-pub unsafe fn set_fmu_state<M: Model>(c: Fmi2Component, state: Fmi2FmuState) -> Fmi2Status {
+pub unsafe fn set_fmu_state<M: Model>(c: fmi2Component, state: fmi2FMUstate) -> fmi2Status {
     st(unsafe { lifecycle::set_state::<M>(c, KIND, "fmi2SetFMUstate", state) })
 }
 
 /// # Safety
 /// FMI 2.0 contract.
-pub unsafe fn free_fmu_state<M: Model>(c: Fmi2Component, state: *mut Fmi2FmuState) -> Fmi2Status {
+pub unsafe fn free_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
     st(unsafe { lifecycle::free_state::<M>(c, KIND, "fmi2FreeFMUstate", state) })
 }
 
@@ -194,10 +174,10 @@ pub unsafe fn free_fmu_state<M: Model>(c: Fmi2Component, state: *mut Fmi2FmuStat
 /// # Safety
 /// FMI 2.0 contract.
 pub unsafe fn unsupported<M: Model>(
-    c: Fmi2Component,
+    c: fmi2Component,
     function: &'static str,
     reason: &'static str,
-) -> Fmi2Status {
+) -> fmi2Status {
     st(unsafe { lifecycle::unsupported::<M>(c, KIND, function, reason) })
 }
 
@@ -212,11 +192,11 @@ pub const NO_CANCEL: &str =
 /// # Safety
 /// FMI 2.0 contract.
 pub unsafe fn do_step<M: Model>(
-    c: Fmi2Component,
+    c: fmi2Component,
     t: f64,
     h: f64,
-    _no_set_prior: c_int,
-) -> Fmi2Status {
+    _no_set_prior: fmi2Boolean,
+) -> fmi2Status {
     const F: &str = "fmi2DoStep";
     st(unsafe { with_instance::<M>(c, KIND, F, |inst| inst.do_step(F, t, h).map(|_| Status::Ok)) })
 }
@@ -248,7 +228,7 @@ fn discard<M: Model>(inst: &Instance<M>, function: &'static str) -> Result<Statu
 }
 
 /// The one status kind a typed status query answers, and its answer.
-type Known<M, V> = (c_int, fn(&Instance<M>) -> V);
+type Known<M, V> = (fmi2StatusKind, fn(&Instance<M>) -> V);
 
 /// The body of every `fmi2Get*Status`: `known` is the status kind that
 /// function can answer (if any); every other kind is discarded.
@@ -256,12 +236,12 @@ type Known<M, V> = (c_int, fn(&Instance<M>) -> V);
 /// # Safety
 /// FMI 2.0 contract.
 unsafe fn status_query<M: Model, V>(
-    c: Fmi2Component,
+    c: fmi2Component,
     function: &'static str,
-    kind: c_int,
+    kind: fmi2StatusKind,
     value: *mut V,
     known: Option<Known<M, V>>,
-) -> Fmi2Status {
+) -> fmi2Status {
     st(unsafe {
         with_instance::<M>(c, KIND, function, |inst| {
             check_status_state(inst, function)?;
@@ -287,50 +267,54 @@ unsafe fn status_query<M: Model, V>(
 
 /// # Safety
 /// FMI 2.0 contract.
-pub unsafe fn get_status<M: Model>(c: Fmi2Component, kind: c_int, value: *mut c_int) -> Fmi2Status {
+pub unsafe fn get_status<M: Model>(
+    c: fmi2Component,
+    kind: fmi2StatusKind,
+    value: *mut fmi2Status,
+) -> fmi2Status {
     unsafe { status_query::<M, _>(c, "fmi2GetStatus", kind, value, None) }
 }
 
 /// # Safety
 /// FMI 2.0 contract.
 pub unsafe fn get_real_status<M: Model>(
-    c: Fmi2Component,
-    kind: c_int,
-    value: *mut f64,
-) -> Fmi2Status {
-    let known: Known<M, f64> = (FMI2_LAST_SUCCESSFUL_TIME, |inst| inst.time());
+    c: fmi2Component,
+    kind: fmi2StatusKind,
+    value: *mut fmi2Real,
+) -> fmi2Status {
+    let known: Known<M, f64> = (fmi2LastSuccessfulTime, |inst| inst.time());
     unsafe { status_query(c, "fmi2GetRealStatus", kind, value, Some(known)) }
 }
 
 /// # Safety
 /// FMI 2.0 contract.
 pub unsafe fn get_integer_status<M: Model>(
-    c: Fmi2Component,
-    kind: c_int,
-    value: *mut c_int,
-) -> Fmi2Status {
+    c: fmi2Component,
+    kind: fmi2StatusKind,
+    value: *mut fmi2Integer,
+) -> fmi2Status {
     unsafe { status_query::<M, _>(c, "fmi2GetIntegerStatus", kind, value, None) }
 }
 
 /// # Safety
 /// FMI 2.0 contract.
 pub unsafe fn get_boolean_status<M: Model>(
-    c: Fmi2Component,
-    kind: c_int,
-    value: *mut c_int,
-) -> Fmi2Status {
+    c: fmi2Component,
+    kind: fmi2StatusKind,
+    value: *mut fmi2Boolean,
+) -> fmi2Status {
     // The FMU never asks to end the simulation.
-    let known: Known<M, c_int> = (FMI2_TERMINATED, |_| 0);
+    let known: Known<M, fmi2Boolean> = (fmi2Terminated, |_| fmi2False);
     unsafe { status_query(c, "fmi2GetBooleanStatus", kind, value, Some(known)) }
 }
 
 /// # Safety
 /// FMI 2.0 contract.
 pub unsafe fn get_string_status<M: Model>(
-    c: Fmi2Component,
-    kind: c_int,
-    value: *mut *const c_char,
-) -> Fmi2Status {
+    c: fmi2Component,
+    kind: fmi2StatusKind,
+    value: *mut fmi2String,
+) -> fmi2Status {
     unsafe { status_query::<M, _>(c, "fmi2GetStringStatus", kind, value, None) }
 }
 
@@ -344,12 +328,14 @@ macro_rules! __fmi2_values_fn {
     ($name:ident, $ptr:ty, $body:path $(, $type_name:literal)?) => {
         #[no_mangle]
         pub unsafe extern "C" fn $name(
-            c: *mut ::std::ffi::c_void,
-            vr: *const u32,
+            c: fmi2Component,
+            vr: *const fmi2ValueReference,
             n: usize,
             v: $ptr,
-        ) -> ::std::ffi::c_int {
+        ) -> fmi2Status {
             let (api, name) = (&$crate::access::FMI2, stringify!($name));
+            // SAFETY: the importer's arrays as the standard defines them;
+            // the body checks the instance and every pointer before use.
             unsafe { $body(api, c, name, $($type_name,)? vr, n, v.cast(), n) }
         }
     };
@@ -362,17 +348,17 @@ macro_rules! __fmi2_values_fn {
 macro_rules! __fmi2_unsupported {
     ($m:ty, $name:ident($($arg:ident: $t:ty),* $(,)?), $reason:ident) => {
         #[no_mangle]
-        pub unsafe extern "C" fn $name(
-            c: *mut ::std::ffi::c_void
-            $(, $arg: $t)*
-        ) -> ::std::ffi::c_int {
+        pub unsafe extern "C" fn $name(c: fmi2Component $(, $arg: $t)*) -> fmi2Status {
             let name = stringify!($name);
+            // SAFETY: `c` is only looked up in the registry, never trusted.
             unsafe { $crate::fmi2::unsupported::<$m>(c, name, $crate::fmi2::$reason) }
         }
     };
 }
 
-/// Emits the 34 FMI 2.0 symbols; used by [`crate::export_fmi!`].
+/// Emits the 34 FMI 2.0 symbols (common and Co-Simulation functions), each
+/// checked at compile time against its type in `fmi_abi`; used by
+/// [`crate::export_fmi!`].
 #[doc(hidden)]
 #[macro_export]
 macro_rules! __export_fmi2 {
@@ -380,10 +366,9 @@ macro_rules! __export_fmi2 {
         #[doc(hidden)]
         pub mod __fmi2_exports {
             use super::*;
-            use ::std::ffi::{c_char, c_int, c_void};
             use $crate::access as a;
             use $crate::fmi2 as f;
-            type C = *mut c_void;
+            use $crate::fmi_abi::fmi2::*;
 
             /// For a type the FMU has variables of: variable type, C element type.
             macro_rules! get {
@@ -398,185 +383,217 @@ macro_rules! __export_fmi2 {
             }
 
             #[no_mangle]
-            pub extern "C" fn fmi2GetTypesPlatform() -> *const c_char {
+            pub extern "C" fn fmi2GetTypesPlatform() -> *const ::std::ffi::c_char {
                 f::get_types_platform()
             }
             #[no_mangle]
-            pub extern "C" fn fmi2GetVersion() -> *const c_char {
+            pub extern "C" fn fmi2GetVersion() -> *const ::std::ffi::c_char {
                 f::get_version()
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2SetDebugLogging(
-                c: C,
-                on: c_int,
+                c: fmi2Component,
+                on: fmi2Boolean,
                 n: usize,
-                cats: *const *const c_char,
-            ) -> c_int {
+                cats: *const fmi2String,
+            ) -> fmi2Status {
+                // SAFETY: the importer's arguments, checked by the body.
                 unsafe { f::set_debug_logging::<$m>(c, on, n, cats) }
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2Instantiate(
-                name: *const c_char,
-                ty: c_int,
-                guid: *const c_char,
-                res: *const c_char,
-                cb: *const f::Fmi2CallbackFunctions,
-                visible: c_int,
-                logging_on: c_int,
-            ) -> C {
+                name: fmi2String,
+                ty: fmi2Type,
+                guid: fmi2String,
+                res: fmi2String,
+                cb: *const fmi2CallbackFunctions,
+                visible: fmi2Boolean,
+                logging_on: fmi2Boolean,
+            ) -> fmi2Component {
+                // SAFETY: the importer's arguments, checked by the body.
                 unsafe {
                     f::instantiate::<$m>($table(), name, ty, guid, res, cb, visible, logging_on)
                 }
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2FreeInstance(c: C) {
+            pub unsafe extern "C" fn fmi2FreeInstance(c: fmi2Component) {
+                // SAFETY: `c` is only freed if the registry knows it.
                 unsafe { f::free_instance::<$m>(c) }
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2SetupExperiment(
-                c: C,
-                tol_def: c_int,
-                tol: f64,
-                start: f64,
-                stop_def: c_int,
-                stop: f64,
-            ) -> c_int {
+                c: fmi2Component,
+                tol_def: fmi2Boolean,
+                tol: fmi2Real,
+                start: fmi2Real,
+                stop_def: fmi2Boolean,
+                stop: fmi2Real,
+            ) -> fmi2Status {
+                // SAFETY: `c` is only looked up in the registry, never trusted.
                 unsafe { f::setup_experiment::<$m>(c, tol_def, tol, start, stop_def, stop) }
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2EnterInitializationMode(c: C) -> c_int {
+            pub unsafe extern "C" fn fmi2EnterInitializationMode(c: fmi2Component) -> fmi2Status {
+                // SAFETY: `c` is only looked up in the registry, never trusted.
                 unsafe { f::enter_initialization_mode::<$m>(c) }
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2ExitInitializationMode(c: C) -> c_int {
+            pub unsafe extern "C" fn fmi2ExitInitializationMode(c: fmi2Component) -> fmi2Status {
+                // SAFETY: `c` is only looked up in the registry, never trusted.
                 unsafe { f::exit_initialization_mode::<$m>(c) }
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2Terminate(c: C) -> c_int {
+            pub unsafe extern "C" fn fmi2Terminate(c: fmi2Component) -> fmi2Status {
+                // SAFETY: `c` is only looked up in the registry, never trusted.
                 unsafe { f::terminate::<$m>(c) }
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2Reset(c: C) -> c_int {
+            pub unsafe extern "C" fn fmi2Reset(c: fmi2Component) -> fmi2Status {
+                // SAFETY: `c` is only looked up in the registry, never trusted.
                 unsafe { f::reset::<$m>(c) }
             }
-            get!(fmi2GetReal, f64, f64);
-            get!(fmi2GetInteger, i32, c_int);
-            get!(fmi2GetBoolean, bool, c_int);
+            get!(fmi2GetReal, f64, fmi2Real);
+            get!(fmi2GetInteger, i32, fmi2Integer);
+            get!(fmi2GetBoolean, bool, fmi2Boolean);
             // This FMU has no String variables.
-            $crate::__fmi2_values_fn!(
-                fmi2GetString,
-                *mut *const c_char,
-                a::get_absent::<$m>,
-                "String"
-            );
-            set!(fmi2SetReal, f64, f64);
-            set!(fmi2SetInteger, i32, c_int);
-            set!(fmi2SetBoolean, bool, c_int);
+            $crate::__fmi2_values_fn!(fmi2GetString, *mut fmi2String, a::get_absent::<$m>, "String");
+            set!(fmi2SetReal, f64, fmi2Real);
+            set!(fmi2SetInteger, i32, fmi2Integer);
+            set!(fmi2SetBoolean, bool, fmi2Boolean);
             $crate::__fmi2_values_fn!(
                 fmi2SetString,
-                *const *const c_char,
+                *const fmi2String,
                 a::set_absent::<$m>,
                 "String"
             );
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetFMUstate(c: C, s: *mut C) -> c_int {
+            pub unsafe extern "C" fn fmi2GetFMUstate(
+                c: fmi2Component,
+                s: *mut fmi2FMUstate,
+            ) -> fmi2Status {
+                // SAFETY: `c` and `s` are checked by the body before use.
                 unsafe { f::get_fmu_state::<$m>(c, s) }
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2SetFMUstate(c: C, s: C) -> c_int {
+            pub unsafe extern "C" fn fmi2SetFMUstate(c: fmi2Component, s: fmi2FMUstate) -> fmi2Status {
+                // SAFETY: `c` and `s` are only used if the registry knows them.
                 unsafe { f::set_fmu_state::<$m>(c, s) }
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2FreeFMUstate(c: C, s: *mut C) -> c_int {
+            pub unsafe extern "C" fn fmi2FreeFMUstate(
+                c: fmi2Component,
+                s: *mut fmi2FMUstate,
+            ) -> fmi2Status {
+                // SAFETY: `c` and `s` are checked by the body before use.
                 unsafe { f::free_fmu_state::<$m>(c, s) }
             }
             $crate::__fmi2_unsupported!(
                 $m,
-                fmi2SerializedFMUstateSize(
-                    _s: C,
-                    _size: *mut usize,
-                ),
+                fmi2SerializedFMUstateSize(_s: fmi2FMUstate, _size: *mut usize),
                 NO_SERIALIZATION
             );
             $crate::__fmi2_unsupported!(
                 $m,
-                fmi2SerializeFMUstate(
-                    _s: C,
-                    _b: *mut c_char,
-                    _n: usize,
-                ),
+                fmi2SerializeFMUstate(_s: fmi2FMUstate, _b: *mut fmi2Byte, _n: usize),
                 NO_SERIALIZATION
             );
             $crate::__fmi2_unsupported!(
                 $m,
-                fmi2DeSerializeFMUstate(
-                    _b: *const c_char,
-                    _n: usize,
-                    _s: *mut C,
-                ),
+                fmi2DeSerializeFMUstate(_b: *const fmi2Byte, _n: usize, _s: *mut fmi2FMUstate),
                 NO_SERIALIZATION
             );
             $crate::__fmi2_unsupported!(
                 $m,
                 fmi2GetDirectionalDerivative(
-                    _u: *const u32,
+                    _u: *const fmi2ValueReference,
                     _nu: usize,
-                    _k: *const u32,
+                    _k: *const fmi2ValueReference,
                     _nk: usize,
-                    _dk: *const f64,
-                    _du: *mut f64,
+                    _dk: *const fmi2Real,
+                    _du: *mut fmi2Real,
                 ),
                 NO_DERIV
             );
             $crate::__fmi2_unsupported!(
                 $m,
                 fmi2SetRealInputDerivatives(
-                    _vr: *const u32,
+                    _vr: *const fmi2ValueReference,
                     _n: usize,
-                    _o: *const c_int,
-                    _v: *const f64,
+                    _o: *const fmi2Integer,
+                    _v: *const fmi2Real,
                 ),
                 NO_INPUT_DERIV
             );
             $crate::__fmi2_unsupported!(
                 $m,
                 fmi2GetRealOutputDerivatives(
-                    _vr: *const u32,
+                    _vr: *const fmi2ValueReference,
                     _n: usize,
-                    _o: *const c_int,
-                    _v: *mut f64,
+                    _o: *const fmi2Integer,
+                    _v: *mut fmi2Real,
                 ),
                 NO_OUTPUT_DERIV
             );
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2DoStep(c: C, t: f64, h: f64, no_prior: c_int) -> c_int {
+            pub unsafe extern "C" fn fmi2DoStep(
+                c: fmi2Component,
+                t: fmi2Real,
+                h: fmi2Real,
+                no_prior: fmi2Boolean,
+            ) -> fmi2Status {
+                // SAFETY: `c` is only looked up in the registry, never trusted.
                 unsafe { f::do_step::<$m>(c, t, h, no_prior) }
             }
             $crate::__fmi2_unsupported!($m, fmi2CancelStep(), NO_CANCEL);
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetStatus(c: C, k: c_int, v: *mut c_int) -> c_int {
+            pub unsafe extern "C" fn fmi2GetStatus(
+                c: fmi2Component,
+                k: fmi2StatusKind,
+                v: *mut fmi2Status,
+            ) -> fmi2Status {
+                // SAFETY: `c` and `v` are checked by the body before use.
                 unsafe { f::get_status::<$m>(c, k, v) }
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetRealStatus(c: C, k: c_int, v: *mut f64) -> c_int {
+            pub unsafe extern "C" fn fmi2GetRealStatus(
+                c: fmi2Component,
+                k: fmi2StatusKind,
+                v: *mut fmi2Real,
+            ) -> fmi2Status {
+                // SAFETY: `c` and `v` are checked by the body before use.
                 unsafe { f::get_real_status::<$m>(c, k, v) }
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetIntegerStatus(c: C, k: c_int, v: *mut c_int) -> c_int {
+            pub unsafe extern "C" fn fmi2GetIntegerStatus(
+                c: fmi2Component,
+                k: fmi2StatusKind,
+                v: *mut fmi2Integer,
+            ) -> fmi2Status {
+                // SAFETY: `c` and `v` are checked by the body before use.
                 unsafe { f::get_integer_status::<$m>(c, k, v) }
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetBooleanStatus(c: C, k: c_int, v: *mut c_int) -> c_int {
+            pub unsafe extern "C" fn fmi2GetBooleanStatus(
+                c: fmi2Component,
+                k: fmi2StatusKind,
+                v: *mut fmi2Boolean,
+            ) -> fmi2Status {
+                // SAFETY: `c` and `v` are checked by the body before use.
                 unsafe { f::get_boolean_status::<$m>(c, k, v) }
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetStringStatus(
-                c: C,
-                k: c_int,
-                v: *mut *const c_char,
-            ) -> c_int {
+                c: fmi2Component,
+                k: fmi2StatusKind,
+                v: *mut fmi2String,
+            ) -> fmi2Status {
+                // SAFETY: `c` and `v` are checked by the body before use.
                 unsafe { f::get_string_status::<$m>(c, k, v) }
             }
+
+            // Every function above has the header's signature, and none is missing.
+            $crate::fmi_abi::assert_fmi2_common_exports!();
+            $crate::fmi_abi::assert_fmi2_co_simulation_exports!();
         }
     };
 }

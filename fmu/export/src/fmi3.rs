@@ -3,30 +3,32 @@
 //! clocks, configuration mode and derivatives return `fmi3Error` with a
 //! logged reason. [`crate::export_fmi!`] emits the symbols.
 
-use std::ffi::{c_char, c_int, c_void};
+use std::ffi::c_char;
 
+use fmi_abi::fmi3::{
+    fmi3Boolean, fmi3FMUState, fmi3Float64, fmi3Instance, fmi3InstanceEnvironment,
+    fmi3IntermediateUpdateCallback, fmi3LogMessageCallback, fmi3Status, fmi3String,
+    fmi3ValueReference, fmi3Version,
+};
 use model_description::TableError;
 
 use crate::boundary::{guarded, with_instance};
 use crate::error::FmiError;
 use crate::instance::Instance;
 use crate::lifecycle;
-use crate::logging::{early_error, Fmi3Logger, Log, Sink, Status};
+use crate::logging::{early_error, Log, Sink, Status};
 use crate::registry::Kind;
 use crate::table::Table;
 use crate::Model;
 
-pub type Fmi3Instance = *mut c_void;
-pub type Fmi3Status = c_int;
-
 const KIND: Kind = Kind::Fmi3Instance;
 
-fn st(s: Status) -> Fmi3Status {
-    s as Fmi3Status
+fn st(s: Status) -> fmi3Status {
+    s as fmi3Status
 }
 
 pub fn get_version() -> *const c_char {
-    c"3.0".as_ptr()
+    fmi3Version.as_ptr()
 }
 
 /// # Safety
@@ -34,19 +36,19 @@ pub fn get_version() -> *const c_char {
 #[allow(clippy::too_many_arguments)]
 pub unsafe fn instantiate_co_simulation<M: Model>(
     table: &'static Result<Table, TableError>,
-    instance_name: *const c_char,
-    token: *const c_char,
-    _resource_path: *const c_char,
-    _visible: bool,
-    logging_on: bool,
-    event_mode_used: bool,
-    _early_return_allowed: bool,
-    _required_intermediate: *const u32,
+    instance_name: fmi3String,
+    token: fmi3String,
+    _resource_path: fmi3String,
+    _visible: fmi3Boolean,
+    logging_on: fmi3Boolean,
+    event_mode_used: fmi3Boolean,
+    _early_return_allowed: fmi3Boolean,
+    _required_intermediate: *const fmi3ValueReference,
     n_required_intermediate: usize,
-    env: *mut c_void,
-    log_message: Option<Fmi3Logger>,
-    _intermediate_update: *mut c_void,
-) -> Fmi3Instance {
+    env: fmi3InstanceEnvironment,
+    log_message: fmi3LogMessageCallback,
+    _intermediate_update: fmi3IntermediateUpdateCallback,
+) -> fmi3Instance {
     const F: &str = "fmi3InstantiateCoSimulation";
     guarded(std::ptr::null_mut(), || {
         let sink = Sink::Fmi3 {
@@ -93,10 +95,10 @@ pub unsafe fn instantiate_co_simulation<M: Model>(
 pub unsafe fn instantiate_refused(
     function: &'static str,
     interface: &'static str,
-    instance_name: *const c_char,
-    env: *mut c_void,
-    log_message: Option<Fmi3Logger>,
-) -> Fmi3Instance {
+    instance_name: fmi3String,
+    env: fmi3InstanceEnvironment,
+    log_message: fmi3LogMessageCallback,
+) -> fmi3Instance {
     guarded(std::ptr::null_mut(), || {
         // SAFETY: FMI string.
         let name = unsafe { lifecycle::c_str(instance_name) }.unwrap_or("");
@@ -116,18 +118,18 @@ pub unsafe fn instantiate_refused(
 
 /// # Safety
 /// `instance` as returned by [`instantiate_co_simulation`].
-pub unsafe fn free_instance<M: Model>(instance: Fmi3Instance) {
+pub unsafe fn free_instance<M: Model>(instance: fmi3Instance) {
     unsafe { lifecycle::free::<M>(instance, KIND) }
 }
 
 /// # Safety
 /// FMI 3.0 contract.
 pub unsafe fn set_debug_logging<M: Model>(
-    instance: Fmi3Instance,
-    logging_on: bool,
+    instance: fmi3Instance,
+    logging_on: fmi3Boolean,
     n_categories: usize,
-    categories: *const *const c_char,
-) -> Fmi3Status {
+    categories: *const fmi3String,
+) -> fmi3Status {
     const F: &str = "fmi3SetDebugLogging";
     st(unsafe {
         lifecycle::set_debug_logging::<M>(instance, KIND, F, logging_on, n_categories, categories)
@@ -137,13 +139,13 @@ pub unsafe fn set_debug_logging<M: Model>(
 /// # Safety
 /// FMI 3.0 contract.
 pub unsafe fn enter_initialization_mode<M: Model>(
-    instance: Fmi3Instance,
-    _tolerance_defined: bool,
-    _tolerance: f64,
-    start_time: f64,
-    stop_time_defined: bool,
-    stop_time: f64,
-) -> Fmi3Status {
+    instance: fmi3Instance,
+    _tolerance_defined: fmi3Boolean,
+    _tolerance: fmi3Float64,
+    start_time: fmi3Float64,
+    stop_time_defined: fmi3Boolean,
+    stop_time: fmi3Float64,
+) -> fmi3Status {
     const F: &str = "fmi3EnterInitializationMode";
     st(unsafe {
         with_instance::<M>(instance, KIND, F, |inst| {
@@ -156,7 +158,7 @@ pub unsafe fn enter_initialization_mode<M: Model>(
 
 /// # Safety
 /// FMI 3.0 contract.
-pub unsafe fn exit_initialization_mode<M: Model>(instance: Fmi3Instance) -> Fmi3Status {
+pub unsafe fn exit_initialization_mode<M: Model>(instance: fmi3Instance) -> fmi3Status {
     const F: &str = "fmi3ExitInitializationMode";
     st(
         unsafe {
@@ -167,37 +169,37 @@ pub unsafe fn exit_initialization_mode<M: Model>(instance: Fmi3Instance) -> Fmi3
 
 /// # Safety
 /// FMI 3.0 contract.
-pub unsafe fn terminate<M: Model>(instance: Fmi3Instance) -> Fmi3Status {
+pub unsafe fn terminate<M: Model>(instance: fmi3Instance) -> fmi3Status {
     st(unsafe { lifecycle::transition::<M>(instance, KIND, "fmi3Terminate", Instance::terminate) })
 }
 
 /// # Safety
 /// FMI 3.0 contract.
-pub unsafe fn reset<M: Model>(instance: Fmi3Instance) -> Fmi3Status {
+pub unsafe fn reset<M: Model>(instance: fmi3Instance) -> fmi3Status {
     st(unsafe { lifecycle::reset::<M>(instance, KIND, "fmi3Reset") })
 }
 
 /// # Safety
 /// FMI 3.0 contract.
 pub unsafe fn get_fmu_state<M: Model>(
-    instance: Fmi3Instance,
-    state: *mut *mut c_void,
-) -> Fmi3Status {
+    instance: fmi3Instance,
+    state: *mut fmi3FMUState,
+) -> fmi3Status {
     st(unsafe { lifecycle::get_state::<M>(instance, KIND, "fmi3GetFMUState", state) })
 }
 
 /// # Safety
 /// FMI 3.0 contract.
-pub unsafe fn set_fmu_state<M: Model>(instance: Fmi3Instance, state: *mut c_void) -> Fmi3Status {
+pub unsafe fn set_fmu_state<M: Model>(instance: fmi3Instance, state: fmi3FMUState) -> fmi3Status {
     st(unsafe { lifecycle::set_state::<M>(instance, KIND, "fmi3SetFMUState", state) })
 }
 
 /// # Safety
 /// FMI 3.0 contract.
 pub unsafe fn free_fmu_state<M: Model>(
-    instance: Fmi3Instance,
-    state: *mut *mut c_void,
-) -> Fmi3Status {
+    instance: fmi3Instance,
+    state: *mut fmi3FMUState,
+) -> fmi3Status {
     st(unsafe { lifecycle::free_state::<M>(instance, KIND, "fmi3FreeFMUState", state) })
 }
 
@@ -205,15 +207,15 @@ pub unsafe fn free_fmu_state<M: Model>(
 /// FMI 3.0 contract.
 #[allow(clippy::too_many_arguments)]
 pub unsafe fn do_step<M: Model>(
-    instance: Fmi3Instance,
-    t: f64,
-    h: f64,
-    _no_set_prior: bool,
-    event_handling_needed: *mut u8,
-    terminate_simulation: *mut u8,
-    early_return: *mut u8,
-    last_successful_time: *mut f64,
-) -> Fmi3Status {
+    instance: fmi3Instance,
+    t: fmi3Float64,
+    h: fmi3Float64,
+    _no_set_prior: fmi3Boolean,
+    event_handling_needed: *mut fmi3Boolean,
+    terminate_simulation: *mut fmi3Boolean,
+    early_return: *mut fmi3Boolean,
+    last_successful_time: *mut fmi3Float64,
+) -> fmi3Status {
     const F: &str = "fmi3DoStep";
     st(unsafe {
         with_instance::<M>(instance, KIND, F, |inst| {
@@ -231,10 +233,10 @@ pub unsafe fn do_step<M: Model>(
                 }
             }
             let result = inst.do_step(F, t, h);
-            // SAFETY: checked non-null above.
-            *event_handling_needed = 0;
-            *terminate_simulation = 0;
-            *early_return = 0;
+            // Checked non-null above: the importer's out arguments.
+            *event_handling_needed = false;
+            *terminate_simulation = false;
+            *early_return = false;
             *last_successful_time = inst.time();
             result.map(|_| Status::Ok)
         })
@@ -246,10 +248,10 @@ pub unsafe fn do_step<M: Model>(
 /// # Safety
 /// FMI 3.0 contract.
 pub unsafe fn unsupported<M: Model>(
-    instance: Fmi3Instance,
+    instance: fmi3Instance,
     function: &'static str,
     reason: &'static str,
-) -> Fmi3Status {
+) -> fmi3Status {
     st(unsafe { lifecycle::unsupported::<M>(instance, KIND, function, reason) })
 }
 
@@ -268,21 +270,24 @@ pub const NO_STEP_MODE_ENTRY: &str =
 pub const NO_SE: &str = "Scheduled Execution is not provided; this is a Co-Simulation FMU";
 
 /// One `fmi3Get<Type>`/`fmi3Set<Type>` symbol: passes the arrays to
-/// `$body`, a generic body of [`crate::access`]; used by [`crate::__export_fmi3!`].
+/// `$body`, a generic body of [`crate::access`], which reads them as its
+/// own element type (FMI 3.0 Booleans as bytes); used by [`crate::__export_fmi3!`].
 #[doc(hidden)]
 #[macro_export]
 macro_rules! __fmi3_values_fn {
     ($name:ident, $ptr:ty, $body:path $(, $type_name:literal)?) => {
         #[no_mangle]
         pub unsafe extern "C" fn $name(
-            i: *mut ::std::ffi::c_void,
-            vr: *const u32,
+            i: fmi3Instance,
+            vr: *const fmi3ValueReference,
             n: usize,
             v: $ptr,
             nv: usize,
-        ) -> ::std::ffi::c_int {
+        ) -> fmi3Status {
             let (api, name) = (&$crate::access::FMI3, stringify!($name));
-            unsafe { $body(api, i, name, $($type_name,)? vr, n, v, nv) }
+            // SAFETY: the importer's arrays as the standard defines them;
+            // the body checks the instance and every pointer before use.
+            unsafe { $body(api, i, name, $($type_name,)? vr, n, v.cast(), nv) }
         }
     };
 }
@@ -294,17 +299,16 @@ macro_rules! __fmi3_values_fn {
 macro_rules! __fmi3_unsupported {
     ($m:ty, $name:ident($($arg:ident: $t:ty),* $(,)?), $reason:ident) => {
         #[no_mangle]
-        pub unsafe extern "C" fn $name(
-            i: *mut ::std::ffi::c_void
-            $(, $arg: $t)*
-        ) -> ::std::ffi::c_int {
+        pub unsafe extern "C" fn $name(i: fmi3Instance $(, $arg: $t)*) -> fmi3Status {
             let name = stringify!($name);
+            // SAFETY: `i` is only looked up in the registry, never trusted.
             unsafe { $crate::fmi3::unsupported::<$m>(i, name, $crate::fmi3::$reason) }
         }
     };
 }
 
-/// Emits the 75 FMI 3.0 symbols; used by [`crate::export_fmi!`].
+/// Emits the 75 FMI 3.0 symbols, each checked at compile time against its
+/// type in `fmi_abi`; used by [`crate::export_fmi!`].
 #[doc(hidden)]
 #[macro_export]
 macro_rules! __export_fmi3 {
@@ -312,60 +316,61 @@ macro_rules! __export_fmi3 {
         #[doc(hidden)]
         pub mod __fmi3_exports {
             use super::*;
-            use ::std::ffi::{c_char, c_int, c_void};
             use $crate::access as a;
             use $crate::fmi3 as f;
-            type I = *mut c_void;
-            type Vr = *const u32;
-            type Logger = Option<$crate::fmi3::Fmi3LogMessage>;
+            use $crate::fmi_abi::fmi3::*;
+            type Vr = *const fmi3ValueReference;
 
-            /// For a type the FMU has variables of: variable type, C element type.
+            /// For a type the FMU has variables of: variable type, the C
+            /// element type of the signature, the element type read.
             macro_rules! get {
-                ($name:ident, $t:ty, $c:ty) => {
-                    $crate::__fmi3_values_fn!($name, *mut $c, a::get::<$m, $t, $c>);
+                ($name:ident, $t:ty, $sig:ty, $c:ty) => {
+                    $crate::__fmi3_values_fn!($name, *mut $sig, a::get::<$m, $t, $c>);
                 };
             }
             macro_rules! set {
-                ($name:ident, $t:ty, $c:ty) => {
-                    $crate::__fmi3_values_fn!($name, *const $c, a::set::<$m, $t, $c>);
+                ($name:ident, $t:ty, $sig:ty, $c:ty) => {
+                    $crate::__fmi3_values_fn!($name, *const $sig, a::set::<$m, $t, $c>);
                 };
             }
             /// For a type the FMU has no variables of.
             macro_rules! absent_get {
-                ($name:ident, $ty:literal) => {
-                    $crate::__fmi3_values_fn!($name, *mut c_void, a::get_absent::<$m>, $ty);
+                ($name:ident, $sig:ty, $ty:literal) => {
+                    $crate::__fmi3_values_fn!($name, *mut $sig, a::get_absent::<$m>, $ty);
                 };
             }
             macro_rules! absent_set {
-                ($name:ident, $ty:literal) => {
-                    $crate::__fmi3_values_fn!($name, *const c_void, a::set_absent::<$m>, $ty);
+                ($name:ident, $sig:ty, $ty:literal) => {
+                    $crate::__fmi3_values_fn!($name, *const $sig, a::set_absent::<$m>, $ty);
                 };
             }
 
             // Common functions
             #[no_mangle]
-            pub extern "C" fn fmi3GetVersion() -> *const c_char {
+            pub extern "C" fn fmi3GetVersion() -> *const ::std::ffi::c_char {
                 f::get_version()
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3SetDebugLogging(
-                i: I,
-                on: bool,
+                i: fmi3Instance,
+                on: fmi3Boolean,
                 n: usize,
-                cats: *const *const c_char,
-            ) -> c_int {
+                cats: *const fmi3String,
+            ) -> fmi3Status {
+                // SAFETY: the importer's arguments, checked by the body.
                 unsafe { f::set_debug_logging::<$m>(i, on, n, cats) }
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3InstantiateModelExchange(
-                name: *const c_char,
-                _token: *const c_char,
-                _res: *const c_char,
-                _visible: bool,
-                _logging_on: bool,
-                env: I,
-                log: Logger,
-            ) -> I {
+                name: fmi3String,
+                _token: fmi3String,
+                _res: fmi3String,
+                _visible: fmi3Boolean,
+                _logging_on: fmi3Boolean,
+                env: fmi3InstanceEnvironment,
+                log: fmi3LogMessageCallback,
+            ) -> fmi3Instance {
+                // SAFETY: the importer's arguments, checked by the body.
                 unsafe {
                     f::instantiate_refused(
                         "fmi3InstantiateModelExchange",
@@ -378,19 +383,20 @@ macro_rules! __export_fmi3 {
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
-                name: *const c_char,
-                token: *const c_char,
-                res: *const c_char,
-                visible: bool,
-                logging_on: bool,
-                event_mode_used: bool,
-                early_return_allowed: bool,
+                name: fmi3String,
+                token: fmi3String,
+                res: fmi3String,
+                visible: fmi3Boolean,
+                logging_on: fmi3Boolean,
+                event_mode_used: fmi3Boolean,
+                early_return_allowed: fmi3Boolean,
                 required: Vr,
                 n_required: usize,
-                env: I,
-                log: Logger,
-                intermediate: I,
-            ) -> I {
+                env: fmi3InstanceEnvironment,
+                log: fmi3LogMessageCallback,
+                intermediate: fmi3IntermediateUpdateCallback,
+            ) -> fmi3Instance {
+                // SAFETY: the importer's arguments, checked by the body.
                 unsafe {
                     f::instantiate_co_simulation::<$m>(
                         $table(),
@@ -411,17 +417,18 @@ macro_rules! __export_fmi3 {
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3InstantiateScheduledExecution(
-                name: *const c_char,
-                _token: *const c_char,
-                _res: *const c_char,
-                _visible: bool,
-                _logging_on: bool,
-                env: I,
-                log: Logger,
-                _clock: I,
-                _lock: I,
-                _unlock: I,
-            ) -> I {
+                name: fmi3String,
+                _token: fmi3String,
+                _res: fmi3String,
+                _visible: fmi3Boolean,
+                _logging_on: fmi3Boolean,
+                env: fmi3InstanceEnvironment,
+                log: fmi3LogMessageCallback,
+                _clock: fmi3ClockUpdateCallback,
+                _lock: fmi3LockPreemptionCallback,
+                _unlock: fmi3UnlockPreemptionCallback,
+            ) -> fmi3Instance {
+                // SAFETY: the importer's arguments, checked by the body.
                 unsafe {
                     f::instantiate_refused(
                         "fmi3InstantiateScheduledExecution",
@@ -433,111 +440,127 @@ macro_rules! __export_fmi3 {
                 }
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi3FreeInstance(i: I) {
+            pub unsafe extern "C" fn fmi3FreeInstance(i: fmi3Instance) {
+                // SAFETY: `i` is only freed if the registry knows it.
                 unsafe { f::free_instance::<$m>(i) }
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3EnterInitializationMode(
-                i: I,
-                tol_def: bool,
-                tol: f64,
-                start: f64,
-                stop_def: bool,
-                stop: f64,
-            ) -> c_int {
+                i: fmi3Instance,
+                tol_def: fmi3Boolean,
+                tol: fmi3Float64,
+                start: fmi3Float64,
+                stop_def: fmi3Boolean,
+                stop: fmi3Float64,
+            ) -> fmi3Status {
+                // SAFETY: `i` is only looked up in the registry, never trusted.
                 unsafe {
                     f::enter_initialization_mode::<$m>(i, tol_def, tol, start, stop_def, stop)
                 }
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi3ExitInitializationMode(i: I) -> c_int {
+            pub unsafe extern "C" fn fmi3ExitInitializationMode(i: fmi3Instance) -> fmi3Status {
+                // SAFETY: `i` is only looked up in the registry, never trusted.
                 unsafe { f::exit_initialization_mode::<$m>(i) }
             }
             $crate::__fmi3_unsupported!($m, fmi3EnterEventMode(), NO_EVENTS);
             #[no_mangle]
-            pub unsafe extern "C" fn fmi3Terminate(i: I) -> c_int {
+            pub unsafe extern "C" fn fmi3Terminate(i: fmi3Instance) -> fmi3Status {
+                // SAFETY: `i` is only looked up in the registry, never trusted.
                 unsafe { f::terminate::<$m>(i) }
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi3Reset(i: I) -> c_int {
+            pub unsafe extern "C" fn fmi3Reset(i: fmi3Instance) -> fmi3Status {
+                // SAFETY: `i` is only looked up in the registry, never trusted.
                 unsafe { f::reset::<$m>(i) }
             }
 
             // Getting and setting variable values
-            absent_get!(fmi3GetFloat32, "Float32");
-            get!(fmi3GetFloat64, f64, f64);
-            absent_get!(fmi3GetInt8, "Int8");
-            absent_get!(fmi3GetUInt8, "UInt8");
-            absent_get!(fmi3GetInt16, "Int16");
-            absent_get!(fmi3GetUInt16, "UInt16");
-            get!(fmi3GetInt32, i32, i32);
-            absent_get!(fmi3GetUInt32, "UInt32");
-            absent_get!(fmi3GetInt64, "Int64");
-            absent_get!(fmi3GetUInt64, "UInt64");
-            get!(fmi3GetBoolean, bool, u8);
-            absent_get!(fmi3GetString, "String");
+            absent_get!(fmi3GetFloat32, fmi3Float32, "Float32");
+            get!(fmi3GetFloat64, f64, fmi3Float64, f64);
+            absent_get!(fmi3GetInt8, fmi3Int8, "Int8");
+            absent_get!(fmi3GetUInt8, fmi3UInt8, "UInt8");
+            absent_get!(fmi3GetInt16, fmi3Int16, "Int16");
+            absent_get!(fmi3GetUInt16, fmi3UInt16, "UInt16");
+            get!(fmi3GetInt32, i32, fmi3Int32, i32);
+            absent_get!(fmi3GetUInt32, fmi3UInt32, "UInt32");
+            absent_get!(fmi3GetInt64, fmi3Int64, "Int64");
+            absent_get!(fmi3GetUInt64, fmi3UInt64, "UInt64");
+            get!(fmi3GetBoolean, bool, fmi3Boolean, u8);
+            absent_get!(fmi3GetString, fmi3String, "String");
             #[no_mangle]
             pub unsafe extern "C" fn fmi3GetBinary(
-                i: I,
+                i: fmi3Instance,
                 vr: Vr,
                 n: usize,
                 _sizes: *mut usize,
-                v: *mut c_void,
+                v: *mut fmi3Binary,
                 nv: usize,
-            ) -> c_int {
-                unsafe { a::get_absent::<$m>(&a::FMI3, i, "fmi3GetBinary", "Binary", vr, n, v, nv) }
+            ) -> fmi3Status {
+                let name = "fmi3GetBinary";
+                // SAFETY: the importer's arrays, checked by the body.
+                unsafe { a::get_absent::<$m>(&a::FMI3, i, name, "Binary", vr, n, v.cast(), nv) }
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi3GetClock(i: I, vr: Vr, n: usize, v: *mut c_void) -> c_int {
-                unsafe { a::get_absent::<$m>(&a::FMI3, i, "fmi3GetClock", "Clock", vr, n, v, n) }
+            pub unsafe extern "C" fn fmi3GetClock(
+                i: fmi3Instance,
+                vr: Vr,
+                n: usize,
+                v: *mut fmi3Clock,
+            ) -> fmi3Status {
+                // SAFETY: the importer's arrays, checked by the body.
+                unsafe { a::get_absent::<$m>(&a::FMI3, i, "fmi3GetClock", "Clock", vr, n, v.cast(), n) }
             }
-            absent_set!(fmi3SetFloat32, "Float32");
-            set!(fmi3SetFloat64, f64, f64);
-            absent_set!(fmi3SetInt8, "Int8");
-            absent_set!(fmi3SetUInt8, "UInt8");
-            absent_set!(fmi3SetInt16, "Int16");
-            absent_set!(fmi3SetUInt16, "UInt16");
-            set!(fmi3SetInt32, i32, i32);
-            absent_set!(fmi3SetUInt32, "UInt32");
-            absent_set!(fmi3SetInt64, "Int64");
-            absent_set!(fmi3SetUInt64, "UInt64");
-            set!(fmi3SetBoolean, bool, u8);
-            absent_set!(fmi3SetString, "String");
+            absent_set!(fmi3SetFloat32, fmi3Float32, "Float32");
+            set!(fmi3SetFloat64, f64, fmi3Float64, f64);
+            absent_set!(fmi3SetInt8, fmi3Int8, "Int8");
+            absent_set!(fmi3SetUInt8, fmi3UInt8, "UInt8");
+            absent_set!(fmi3SetInt16, fmi3Int16, "Int16");
+            absent_set!(fmi3SetUInt16, fmi3UInt16, "UInt16");
+            set!(fmi3SetInt32, i32, fmi3Int32, i32);
+            absent_set!(fmi3SetUInt32, fmi3UInt32, "UInt32");
+            absent_set!(fmi3SetInt64, fmi3Int64, "Int64");
+            absent_set!(fmi3SetUInt64, fmi3UInt64, "UInt64");
+            set!(fmi3SetBoolean, bool, fmi3Boolean, u8);
+            absent_set!(fmi3SetString, fmi3String, "String");
             #[no_mangle]
             pub unsafe extern "C" fn fmi3SetBinary(
-                i: I,
+                i: fmi3Instance,
                 vr: Vr,
                 n: usize,
                 _sizes: *const usize,
-                v: *const c_void,
+                v: *const fmi3Binary,
                 nv: usize,
-            ) -> c_int {
-                unsafe { a::set_absent::<$m>(&a::FMI3, i, "fmi3SetBinary", "Binary", vr, n, v, nv) }
+            ) -> fmi3Status {
+                let name = "fmi3SetBinary";
+                // SAFETY: the importer's arrays, checked by the body.
+                unsafe { a::set_absent::<$m>(&a::FMI3, i, name, "Binary", vr, n, v.cast(), nv) }
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3SetClock(
-                i: I,
+                i: fmi3Instance,
                 vr: Vr,
                 n: usize,
-                v: *const c_void,
-            ) -> c_int {
-                unsafe { a::set_absent::<$m>(&a::FMI3, i, "fmi3SetClock", "Clock", vr, n, v, n) }
+                v: *const fmi3Clock,
+            ) -> fmi3Status {
+                // SAFETY: the importer's arrays, checked by the body.
+                unsafe { a::set_absent::<$m>(&a::FMI3, i, "fmi3SetClock", "Clock", vr, n, v.cast(), n) }
             }
 
             // Variable dependencies
             $crate::__fmi3_unsupported!(
                 $m,
-                fmi3GetNumberOfVariableDependencies(_vr: u32, _n: *mut usize),
+                fmi3GetNumberOfVariableDependencies(_vr: fmi3ValueReference, _n: *mut usize),
                 NO_PER_ELEMENT
             );
             $crate::__fmi3_unsupported!(
                 $m,
                 fmi3GetVariableDependencies(
-                    _dep: u32,
+                    _dep: fmi3ValueReference,
                     _ed: *mut usize,
-                    _ind: *mut u32,
+                    _ind: *mut fmi3ValueReference,
                     _ei: *mut usize,
-                    _kinds: *mut c_int,
+                    _kinds: *mut fmi3DependencyKind,
                     _n: usize,
                 ),
                 NO_PER_ELEMENT
@@ -545,30 +568,39 @@ macro_rules! __export_fmi3 {
 
             // FMU state
             #[no_mangle]
-            pub unsafe extern "C" fn fmi3GetFMUState(i: I, s: *mut I) -> c_int {
+            pub unsafe extern "C" fn fmi3GetFMUState(
+                i: fmi3Instance,
+                s: *mut fmi3FMUState,
+            ) -> fmi3Status {
+                // SAFETY: `i` and `s` are checked by the body before use.
                 unsafe { f::get_fmu_state::<$m>(i, s) }
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi3SetFMUState(i: I, s: I) -> c_int {
+            pub unsafe extern "C" fn fmi3SetFMUState(i: fmi3Instance, s: fmi3FMUState) -> fmi3Status {
+                // SAFETY: `i` and `s` are only used if the registry knows them.
                 unsafe { f::set_fmu_state::<$m>(i, s) }
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi3FreeFMUState(i: I, s: *mut I) -> c_int {
+            pub unsafe extern "C" fn fmi3FreeFMUState(
+                i: fmi3Instance,
+                s: *mut fmi3FMUState,
+            ) -> fmi3Status {
+                // SAFETY: `i` and `s` are checked by the body before use.
                 unsafe { f::free_fmu_state::<$m>(i, s) }
             }
             $crate::__fmi3_unsupported!(
                 $m,
-                fmi3SerializedFMUStateSize(_s: I, _size: *mut usize),
+                fmi3SerializedFMUStateSize(_s: fmi3FMUState, _size: *mut usize),
                 NO_SERIAL
             );
             $crate::__fmi3_unsupported!(
                 $m,
-                fmi3SerializeFMUState(_s: I, _b: *mut u8, _n: usize),
+                fmi3SerializeFMUState(_s: fmi3FMUState, _b: *mut fmi3Byte, _n: usize),
                 NO_SERIAL
             );
             $crate::__fmi3_unsupported!(
                 $m,
-                fmi3DeserializeFMUState(_b: *const u8, _n: usize, _s: *mut I),
+                fmi3DeserializeFMUState(_b: *const fmi3Byte, _n: usize, _s: *mut fmi3FMUState),
                 NO_SERIAL
             );
 
@@ -580,9 +612,9 @@ macro_rules! __export_fmi3 {
                     _nu: usize,
                     _k: Vr,
                     _nk: usize,
-                    _seed: *const f64,
+                    _seed: *const fmi3Float64,
                     _ns: usize,
-                    _sens: *mut f64,
+                    _sens: *mut fmi3Float64,
                     _nsens: usize,
                 ),
                 NO_DERIV
@@ -594,9 +626,9 @@ macro_rules! __export_fmi3 {
                     _nu: usize,
                     _k: Vr,
                     _nk: usize,
-                    _seed: *const f64,
+                    _seed: *const fmi3Float64,
                     _ns: usize,
-                    _sens: *mut f64,
+                    _sens: *mut fmi3Float64,
                     _nsens: usize,
                 ),
                 NO_DERIV
@@ -609,7 +641,12 @@ macro_rules! __export_fmi3 {
             // Clocks
             $crate::__fmi3_unsupported!(
                 $m,
-                fmi3GetIntervalDecimal(_vr: Vr, _n: usize, _iv: *mut f64, _q: *mut c_int),
+                fmi3GetIntervalDecimal(
+                    _vr: Vr,
+                    _n: usize,
+                    _iv: *mut fmi3Float64,
+                    _q: *mut fmi3IntervalQualifier,
+                ),
                 NO_EVENTS
             );
             $crate::__fmi3_unsupported!(
@@ -617,52 +654,62 @@ macro_rules! __export_fmi3 {
                 fmi3GetIntervalFraction(
                     _vr: Vr,
                     _n: usize,
-                    _c: *mut u64,
-                    _r: *mut u64,
-                    _q: *mut c_int,
+                    _c: *mut fmi3UInt64,
+                    _r: *mut fmi3UInt64,
+                    _q: *mut fmi3IntervalQualifier,
                 ),
                 NO_EVENTS
             );
             $crate::__fmi3_unsupported!(
                 $m,
-                fmi3GetShiftDecimal(_vr: Vr, _n: usize, _s: *mut f64),
+                fmi3GetShiftDecimal(_vr: Vr, _n: usize, _s: *mut fmi3Float64),
                 NO_EVENTS
             );
             $crate::__fmi3_unsupported!(
                 $m,
-                fmi3GetShiftFraction(_vr: Vr, _n: usize, _c: *mut u64, _r: *mut u64),
+                fmi3GetShiftFraction(_vr: Vr, _n: usize, _c: *mut fmi3UInt64, _r: *mut fmi3UInt64),
                 NO_EVENTS
             );
             $crate::__fmi3_unsupported!(
                 $m,
-                fmi3SetIntervalDecimal(_vr: Vr, _n: usize, _iv: *const f64),
+                fmi3SetIntervalDecimal(_vr: Vr, _n: usize, _iv: *const fmi3Float64),
                 NO_EVENTS
             );
             $crate::__fmi3_unsupported!(
                 $m,
-                fmi3SetIntervalFraction(_vr: Vr, _n: usize, _c: *const u64, _r: *const u64),
+                fmi3SetIntervalFraction(
+                    _vr: Vr,
+                    _n: usize,
+                    _c: *const fmi3UInt64,
+                    _r: *const fmi3UInt64,
+                ),
                 NO_EVENTS
             );
             $crate::__fmi3_unsupported!(
                 $m,
-                fmi3SetShiftDecimal(_vr: Vr, _n: usize, _s: *const f64),
+                fmi3SetShiftDecimal(_vr: Vr, _n: usize, _s: *const fmi3Float64),
                 NO_EVENTS
             );
             $crate::__fmi3_unsupported!(
                 $m,
-                fmi3SetShiftFraction(_vr: Vr, _n: usize, _c: *const u64, _r: *const u64),
+                fmi3SetShiftFraction(
+                    _vr: Vr,
+                    _n: usize,
+                    _c: *const fmi3UInt64,
+                    _r: *const fmi3UInt64,
+                ),
                 NO_EVENTS
             );
             $crate::__fmi3_unsupported!($m, fmi3EvaluateDiscreteStates(), NO_EVENTS);
             $crate::__fmi3_unsupported!(
                 $m,
                 fmi3UpdateDiscreteStates(
-                    _a: *mut u8,
-                    _b: *mut u8,
-                    _c: *mut u8,
-                    _d: *mut u8,
-                    _e: *mut u8,
-                    _t: *mut f64,
+                    _a: *mut fmi3Boolean,
+                    _b: *mut fmi3Boolean,
+                    _c: *mut fmi3Boolean,
+                    _d: *mut fmi3Boolean,
+                    _e: *mut fmi3Boolean,
+                    _t: *mut fmi3Float64,
                 ),
                 NO_EVENTS
             );
@@ -671,29 +718,37 @@ macro_rules! __export_fmi3 {
             $crate::__fmi3_unsupported!($m, fmi3EnterContinuousTimeMode(), NO_ME);
             $crate::__fmi3_unsupported!(
                 $m,
-                fmi3CompletedIntegratorStep(_no_prior: bool, _enter: *mut u8, _term: *mut u8),
+                fmi3CompletedIntegratorStep(
+                    _no_prior: fmi3Boolean,
+                    _enter: *mut fmi3Boolean,
+                    _term: *mut fmi3Boolean,
+                ),
                 NO_ME
             );
-            $crate::__fmi3_unsupported!($m, fmi3SetTime(_t: f64), NO_ME);
+            $crate::__fmi3_unsupported!($m, fmi3SetTime(_t: fmi3Float64), NO_ME);
             $crate::__fmi3_unsupported!(
                 $m,
-                fmi3SetContinuousStates(_x: *const f64, _n: usize),
-                NO_ME
-            );
-            $crate::__fmi3_unsupported!(
-                $m,
-                fmi3GetContinuousStateDerivatives(_dx: *mut f64, _n: usize),
-                NO_ME
-            );
-            $crate::__fmi3_unsupported!($m, fmi3GetEventIndicators(_z: *mut f64, _n: usize), NO_ME);
-            $crate::__fmi3_unsupported!(
-                $m,
-                fmi3GetContinuousStates(_x: *mut f64, _n: usize),
+                fmi3SetContinuousStates(_x: *const fmi3Float64, _n: usize),
                 NO_ME
             );
             $crate::__fmi3_unsupported!(
                 $m,
-                fmi3GetNominalsOfContinuousStates(_x: *mut f64, _n: usize),
+                fmi3GetContinuousStateDerivatives(_dx: *mut fmi3Float64, _n: usize),
+                NO_ME
+            );
+            $crate::__fmi3_unsupported!(
+                $m,
+                fmi3GetEventIndicators(_z: *mut fmi3Float64, _n: usize),
+                NO_ME
+            );
+            $crate::__fmi3_unsupported!(
+                $m,
+                fmi3GetContinuousStates(_x: *mut fmi3Float64, _n: usize),
+                NO_ME
+            );
+            $crate::__fmi3_unsupported!(
+                $m,
+                fmi3GetNominalsOfContinuousStates(_x: *mut fmi3Float64, _n: usize),
                 NO_ME
             );
             $crate::__fmi3_unsupported!($m, fmi3GetNumberOfEventIndicators(_n: *mut usize), NO_ME);
@@ -706,34 +761,39 @@ macro_rules! __export_fmi3 {
                 fmi3GetOutputDerivatives(
                     _vr: Vr,
                     _n: usize,
-                    _o: *const i32,
-                    _v: *mut f64,
+                    _o: *const fmi3Int32,
+                    _v: *mut fmi3Float64,
                     _nv: usize,
                 ),
                 NO_OUTPUT_DERIV
             );
             #[no_mangle]
             pub unsafe extern "C" fn fmi3DoStep(
-                i: I,
-                t: f64,
-                h: f64,
-                no_prior: bool,
-                ev: *mut u8,
-                term: *mut u8,
-                early: *mut u8,
-                last: *mut f64,
-            ) -> c_int {
+                i: fmi3Instance,
+                t: fmi3Float64,
+                h: fmi3Float64,
+                no_prior: fmi3Boolean,
+                ev: *mut fmi3Boolean,
+                term: *mut fmi3Boolean,
+                early: *mut fmi3Boolean,
+                last: *mut fmi3Float64,
+            ) -> fmi3Status {
+                // SAFETY: `i` and the out pointers are checked by the body before use.
                 unsafe { f::do_step::<$m>(i, t, h, no_prior, ev, term, early, last) }
             }
 
             // Scheduled Execution
             $crate::__fmi3_unsupported!(
                 $m,
-                fmi3ActivateModelPartition(_clock: u32, _t: f64),
+                fmi3ActivateModelPartition(_clock: fmi3ValueReference, _t: fmi3Float64),
                 NO_SE
             );
+
+            // Every function above has the header's signature, and none is missing.
+            $crate::fmi_abi::assert_fmi3_common_exports!();
+            $crate::fmi_abi::assert_fmi3_model_exchange_exports!();
+            $crate::fmi_abi::assert_fmi3_co_simulation_exports!();
+            $crate::fmi_abi::assert_fmi3_scheduled_execution_exports!();
         }
     };
 }
-
-pub use crate::logging::Fmi3Logger as Fmi3LogMessage;

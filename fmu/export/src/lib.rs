@@ -25,6 +25,7 @@ mod values;
 
 pub use boundary::CValue;
 pub use error::FmiError;
+pub use fmi_abi;
 pub use instance::State;
 pub use instance::MAX_COMMUNICATION_STEP;
 pub use logging::Status;

@@ -1,49 +1,48 @@
 //! Messages to the importer, through its callback, under the categories
 //! declared in `LogCategories`.
 
-use std::ffi::{c_char, c_int, c_void, CString};
+use std::ffi::{c_void, CString};
 
+use fmi_abi::fmi2::{
+    fmi2CallbackLogger, fmi2Discard, fmi2Error, fmi2Fatal, fmi2OK, fmi2Status, fmi2Warning,
+};
+use fmi_abi::fmi3::{
+    fmi3Discard, fmi3Error, fmi3Fatal, fmi3LogMessageCallback, fmi3OK, fmi3Warning,
+};
 use model_description::{LOG_CALLS, LOG_CATEGORIES, LOG_ERROR, LOG_WARNING};
 
-/// `fmi2CallbackLogger`. It is variadic in C (a printf format and its
-/// arguments); the layer always passes the format `"%s"` and the finished
-/// text, so no `%` in a message is ever interpreted.
-pub type Fmi2Logger = unsafe extern "C" fn(
-    env: *mut c_void,
-    instance_name: *const c_char,
-    status: c_int,
-    category: *const c_char,
-    message: *const c_char,
-    ...
-);
-
-/// `fmi3LogMessageCallback` (not variadic).
-pub type Fmi3Logger = unsafe extern "C" fn(
-    env: *mut c_void,
-    status: c_int,
-    category: *const c_char,
-    message: *const c_char,
-);
-
-/// Status numbers shared by both standards (fmi2Pending only in FMI 2.0).
+/// The statuses this layer returns, numbered as both standards number them
+/// (`fmi2Pending` is never returned: steps are synchronous).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 #[repr(i32)]
 pub enum Status {
-    Ok = 0,
-    Warning = 1,
-    Discard = 2,
-    Error = 3,
-    Fatal = 4,
+    Ok = fmi2OK,
+    Warning = fmi2Warning,
+    Discard = fmi2Discard,
+    Error = fmi2Error,
+    Fatal = fmi2Fatal,
 }
+
+// One enum serves both standards because their numbering agrees.
+const _: () = assert!(
+    fmi2OK == fmi3OK
+        && fmi2Warning == fmi3Warning
+        && fmi2Discard == fmi3Discard
+        && fmi2Error == fmi3Error
+        && fmi2Fatal == fmi3Fatal
+);
 
 #[derive(Debug, Clone, Copy)]
 pub(crate) enum Sink {
+    /// `fmi2CallbackLogger` is variadic in C (a printf format and its
+    /// arguments); the layer always passes the format `"%s"` and the
+    /// finished text, so no `%` in a message is ever interpreted.
     Fmi2 {
-        logger: Option<Fmi2Logger>,
+        logger: fmi2CallbackLogger,
         env: *mut c_void,
     },
     Fmi3 {
-        logger: Option<Fmi3Logger>,
+        logger: fmi3LogMessageCallback,
         env: *mut c_void,
     },
 }
@@ -151,7 +150,7 @@ pub(crate) fn emit_to(
             } => f(
                 env,
                 instance_name.as_ptr(),
-                status as c_int,
+                status as fmi2Status,
                 category.as_ptr(),
                 c"%s".as_ptr(),
                 text.as_ptr(),
@@ -159,7 +158,7 @@ pub(crate) fn emit_to(
             Sink::Fmi3 {
                 logger: Some(f),
                 env,
-            } => f(env, status as c_int, category.as_ptr(), text.as_ptr()),
+            } => f(env, status as fmi2Status, category.as_ptr(), text.as_ptr()),
             _ => {}
         }
     }

@@ -22,7 +22,7 @@ const ERROR: c_int = 3;
 struct Fmu {
     c: *mut c_void,
     cap: Box<Captured>,
-    _cb: Box<fmu_export::fmi2::Fmi2CallbackFunctions>,
+    _cb: Box<fmu_export::fmi_abi::fmi2::fmi2CallbackFunctions>,
 }
 
 fn guid() -> String {

@@ -41,7 +41,7 @@ fn instantiate_with(token: &str, event_mode: bool) -> Fmu {
             0,
             env,
             Some(fmi3_logger),
-            null_mut(),
+            None,
         )
     };
     Fmu { i, cap }
@@ -64,14 +64,14 @@ impl Fmu {
         }
     }
     fn step(&self, t: f64, h: f64) -> c_int {
-        let (mut ev, mut term, mut early, mut last) = (1u8, 1u8, 1u8, f64::NAN);
+        let (mut ev, mut term, mut early, mut last) = (true, true, true, f64::NAN);
         let s = unsafe {
             fmi3DoStep(
                 self.i, t, h, true, &mut ev, &mut term, &mut early, &mut last,
             )
         };
         if s == OK {
-            assert_eq!((ev, term, early), (0, 0, 0));
+            assert_eq!((ev, term, early), (false, false, false));
             assert!((last - (t + h)).abs() < 1e-12);
         }
         s
@@ -106,11 +106,11 @@ fn normal_sequence_with_all_types() {
     f.init();
     let u = 1.0;
     assert_eq!(unsafe { fmi3SetFloat64(f.i, &t::U, 1, &u, 1) }, OK);
-    let off = 0u8;
+    let off = false;
     assert_eq!(unsafe { fmi3SetBoolean(f.i, &t::ENABLE, 1, &off, 1) }, OK);
     assert_eq!(f.step(0.0, 0.03), OK);
     assert_eq!(f.real(t::Y), 0.0, "disabled: y holds");
-    let on = 1u8;
+    let on = true;
     assert_eq!(unsafe { fmi3SetBoolean(f.i, &t::ENABLE, 1, &on, 1) }, OK);
     assert_eq!(f.step(0.03, 0.01), OK);
     let mut cycles = 0i32;
@@ -121,7 +121,7 @@ fn normal_sequence_with_all_types() {
     assert_eq!(cycles, 4);
     let mut sat = 9u8;
     assert_eq!(
-        unsafe { fmi3GetBoolean(f.i, &t::SATURATED, 1, &mut sat, 1) },
+        unsafe { fmi3GetBoolean(f.i, &t::SATURATED, 1, (&mut sat as *mut u8).cast(), 1) },
         OK
     );
     assert_eq!(sat, 0);
@@ -176,10 +176,7 @@ fn count_mismatch_absent_types_and_unsupported_calls() {
         .cap
         .contains("nValues = 2 does not match nValueReferences = 1"));
     let mut x32 = 0f32;
-    assert_eq!(
-        unsafe { fmi3GetFloat32(f.i, &t::Y, 1, &mut x32 as *mut f32 as *mut c_void, 1) },
-        ERROR
-    );
+    assert_eq!(unsafe { fmi3GetFloat32(f.i, &t::Y, 1, &mut x32, 1) }, ERROR);
     assert!(f.cap.contains("is of type Real, not Float32"));
     assert_eq!(unsafe { fmi3GetInt64(f.i, null(), 0, null_mut(), 0) }, OK);
     assert_eq!(
@@ -221,7 +218,7 @@ fn misuse_is_reported() {
     assert!(f.cap.contains("cannot be set in state StepMode"));
     assert_eq!(unsafe { fmi3SetFloat64(f.i, &777, 1, &ts, 1) }, ERROR);
     assert!(f.cap.contains("value reference 777 does not exist"));
-    let (mut a, mut b, mut c) = (0u8, 0u8, 0u8);
+    let (mut a, mut b, mut c) = (false, false, false);
     assert_eq!(
         unsafe { fmi3DoStep(f.i, 0.0, 0.01, false, &mut a, &mut b, &mut c, null_mut()) },
         ERROR
@@ -292,13 +289,13 @@ fn a_null_log_callback_is_allowed() {
             0,
             null_mut(),
             None,
-            null_mut(),
+            None,
         )
     };
     assert!(!i.is_null());
     unsafe {
         assert_eq!(
-            fmi3DoStep(i, 0.0, 0.01, false, &mut 0, &mut 0, &mut 0, &mut 0.0),
+            fmi3DoStep(i, 0.0, 0.01, false, &mut false, &mut false, &mut false, &mut 0.0),
             ERROR,
             "errors without a logger"
         );

@@ -61,7 +61,7 @@ fn stepping_allocates_nothing_in_either_standard() {
             0,
             env,
             Some(fmi3_logger),
-            std::ptr::null_mut(),
+            None,
         )
     };
     unsafe {
@@ -74,7 +74,7 @@ fn stepping_allocates_nothing_in_either_standard() {
     let ((), fmi3_allocs) = alloc_count::count(|| {
         for i in 0..10_000 {
             let u = [(i as f64 * 0.01).cos(), 0.2];
-            let (mut a, mut b, mut e, mut last) = (0u8, 0u8, 0u8, 0.0);
+            let (mut a, mut b, mut e, mut last) = (false, false, false, 0.0);
             unsafe {
                 assert_eq!(fmi3SetFloat64(i3, in_vrs.as_ptr(), 2, u.as_ptr(), 2), 0);
                 assert_eq!(

@@ -200,7 +200,7 @@ fn random_fmi3_sequences_never_crash() {
                     0,
                     env,
                     Some(fmi3_logger),
-                    null_mut(),
+                    None,
                 )
             };
             if !i.is_null() {
@@ -243,7 +243,7 @@ fn random_fmi3_sequences_never_crash() {
                     } else {
                         0.004 + r.next_f64() * 0.03
                     };
-                    let (mut a, mut b, mut c, mut d) = (0u8, 0u8, 0u8, 0.0);
+                    let (mut a, mut b, mut c, mut d) = (false, false, false, 0.0);
                     fmi3DoStep(i, t0, h, false, &mut a, &mut b, &mut c, &mut d)
                 }
                 5 => {
@@ -258,9 +258,10 @@ fn random_fmi3_sequences_never_crash() {
                 7 => fmi3GetInt32(i, vrs.as_ptr(), n, buf.as_mut_ptr() as *mut i32, nv),
                 8 => {
                     let b = [r.next_u64() as u8, r.next_u64() as u8, r.next_u64() as u8];
-                    fmi3SetBoolean(i, vrs.as_ptr(), n, b.as_ptr(), nv)
+                    // Any byte: the layer reads FMI 3.0 Booleans as bytes.
+                    fmi3SetBoolean(i, vrs.as_ptr(), n, b.as_ptr().cast(), nv)
                 }
-                9 => fmi3GetUInt16(i, vrs.as_ptr(), n, buf.as_mut_ptr() as *mut c_void, nv),
+                9 => fmi3GetUInt16(i, vrs.as_ptr(), n, buf.as_mut_ptr().cast(), nv),
                 10 => fmi3Terminate(i),
                 11 => fmi3Reset(i),
                 12 => fmi3EnterEventMode(i),
@@ -278,7 +279,7 @@ fn random_fmi3_sequences_never_crash() {
                     handles.swap_remove(k);
                     0
                 }
-                _ => fmi3GetBoolean(i, vrs.as_ptr(), n, buf.as_mut_ptr() as *mut u8, nv),
+                _ => fmi3GetBoolean(i, vrs.as_ptr(), n, buf.as_mut_ptr().cast(), nv),
             }
         };
         assert!(valid(s), "status {s}");

@@ -12,17 +12,17 @@
 use std::ffi::{c_int, c_void, CString};
 use std::ptr::{null, null_mut};
 
-use fmu_export::fmi2::Fmi2CallbackFunctions;
+use fmu_export::fmi_abi::fmi2::fmi2CallbackFunctions;
 use fmu_export::Model;
 
 /// The instance and its callbacks (kept alive as long as the instance).
-pub struct Fmu(pub *mut c_void, Box<Fmi2CallbackFunctions>);
+pub struct Fmu(pub *mut c_void, Box<fmi2CallbackFunctions>);
 
 impl Fmu {
     /// A Co-Simulation instance of `M` without a logger; fails the test if
     /// the FMU refuses.
     pub fn instantiate<M: Model>(name: &str) -> Fmu {
-        let cb = Box::new(Fmi2CallbackFunctions {
+        let cb = Box::new(fmi2CallbackFunctions {
             logger: None,
             allocate_memory: None,
             free_memory: None,

@@ -5,7 +5,7 @@
 
 use std::ffi::{c_char, c_int, c_void, CStr, CString};
 
-use fmu_export::fmi2::Fmi2CallbackFunctions;
+use fmu_export::fmi_abi::fmi2::{fmi2CallbackFunctions, fmi2CallbackLogger};
 
 /// Messages one instance logged: (status, category, text).
 #[derive(Default, Debug)]
@@ -50,7 +50,7 @@ unsafe extern "C" fn fmi2_logger_fixed(
         .push((status, unsafe { text(category) }, unsafe { text(arg) }));
 }
 
-pub fn fmi2_callbacks(cap: &mut Captured) -> Fmi2CallbackFunctions {
+pub fn fmi2_callbacks(cap: &mut Captured) -> fmi2CallbackFunctions {
     type Fixed = unsafe extern "C" fn(
         *mut c_void,
         *const c_char,
@@ -60,9 +60,9 @@ pub fn fmi2_callbacks(cap: &mut Captured) -> Fmi2CallbackFunctions {
         *const c_char,
     );
     let logger: Fixed = fmi2_logger_fixed;
-    Fmi2CallbackFunctions {
+    fmi2CallbackFunctions {
         // SAFETY: see `fmi2_logger_fixed` (same calling convention for these arguments).
-        logger: Some(unsafe { std::mem::transmute::<Fixed, fmu_export::fmi2::Fmi2Logger>(logger) }),
+        logger: unsafe { std::mem::transmute::<Fixed, fmi2CallbackLogger>(logger) },
         allocate_memory: None,
         free_memory: None,
         step_finished: None,
