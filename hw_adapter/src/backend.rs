@@ -45,6 +45,11 @@ pub trait Backend {
     fn read(&mut self, t: f64) -> Reading;
     /// Writes the four drive voltages (already limited by the safety layer).
     fn write(&mut self, volts: [f64; 4]) -> Result<(), Fault>;
+    /// Whether `write` reaches real drives (then a watchdog process guards
+    /// them); false for the simulation.
+    fn drives_hardware(&self) -> bool {
+        false
+    }
     /// Whether the e-stop input is active.
     fn estop_active(&mut self) -> bool;
     /// Extra `robot.*` columns beyond q_c, x_c, F_c (e.g. the true pose in sim).

@@ -2,12 +2,9 @@
 //! hardware fact the adapter needs (scales, devices, addresses, limits).
 //! Unknown keys are errors, so a misspelt limit never silently falls back.
 
-// `!(x > 0.0)` is meant: it also rejects NaN, which `x <= 0.0` would let through.
-#![allow(clippy::neg_cmp_op_on_partial_ord)]
-
 use std::path::{Path, PathBuf};
 
-use serde::Deserialize;
+use serde::{Deserialize, Serialize};
 
 /// Errors reading or checking a configuration file.
 #[derive(Debug, thiserror::Error)]
@@ -22,22 +19,17 @@ pub enum ConfigError {
         path: PathBuf,
         source: toml::de::Error,
     },
-    #[error("config {path}: field `{field}` = {value}: {reason}")]
+    #[error("config {path}: `{field}` = {value}: {allowed}")]
     Invalid {
         path: PathBuf,
-        field: &'static str,
+        field: String,
         value: String,
-        reason: &'static str,
-    },
-    #[error("config {path}: backend `{backend}` needs a [{section}] section")]
-    MissingSection {
-        path: PathBuf,
-        backend: &'static str,
-        section: &'static str,
+        /// The allowed range or the consistency rule broken.
+        allowed: String,
     },
 }
 
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct Config {
     #[serde(default)]
@@ -54,15 +46,96 @@ pub struct Config {
     pub netft: Option<NetFtConfig>,
     #[serde(default)]
     pub estop: EStopConfig,
+    #[serde(default)]
+    pub watchdog: WatchdogConfig,
+    #[serde(default)]
+    pub log: LogConfig,
     /// Directory the relative paths in this file are resolved against.
     #[serde(skip)]
     pub base_dir: PathBuf,
+    /// The file this configuration was read from (the controller host
+    /// process reads the same file).
+    #[serde(skip)]
+    pub source: PathBuf,
 }
 
-#[derive(Debug, Clone, Deserialize)]
+/// Where the controller FMU runs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Isolation {
+    /// In a child process (`hw_adapter host-controller`) exchanging one
+    /// message per cycle with the loop over shared memory: a crash, hang or
+    /// exit of the FMU cannot stop the safe state. The default.
+    Process,
+    /// In the loop's own thread. UNSAFE: an FMU that crashes takes the
+    /// adapter with it and one that hangs stops the loop with the drives
+    /// energised (the watchdog process still zeroes them). For benchmarks.
+    InProcess,
+}
+
+/// The last line of defence: a process forked before the drives are
+/// energised that writes zero volts when the loop's heartbeat stops.
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct WatchdogConfig {
+    /// Heartbeat silence (s) after which the drives are zeroed.
+    #[serde(default = "default_watchdog_timeout")]
+    pub timeout_s: f64,
+}
+
+impl Default for WatchdogConfig {
+    fn default() -> Self {
+        WatchdogConfig {
+            timeout_s: default_watchdog_timeout(),
+        }
+    }
+}
+
+fn default_watchdog_timeout() -> f64 {
+    0.05
+}
+
+/// What a failing log does to the run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum LogErrorPolicy {
+    /// End the run in that cycle with zero volts (stop reason `log_write`).
+    Stop,
+    /// Record the `log_write` fault and go on without a log.
+    Continue,
+}
+
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct LogConfig {
+    /// The writer thread hands its buffer to the OS at least this often (s).
+    #[serde(default = "default_flush")]
+    pub flush_interval_s: f64,
+    #[serde(default = "default_log_policy")]
+    pub on_error: LogErrorPolicy,
+}
+
+impl Default for LogConfig {
+    fn default() -> Self {
+        LogConfig {
+            flush_interval_s: default_flush(),
+            on_error: default_log_policy(),
+        }
+    }
+}
+
+fn default_flush() -> f64 {
+    0.5
+}
+
+fn default_log_policy() -> LogErrorPolicy {
+    LogErrorPolicy::Stop
+}
+
+#[derive(Debug, Clone, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct LoopConfig {
-    /// Control period (s); the controller FMU's `t_s` is set to it.
+    /// Control period (s); the controller FMU's `t_s` must equal it.
     pub period_s: f64,
     /// Ask for SCHED_FIFO at this priority (1..99); 0 keeps SCHED_OTHER.
     pub fifo_priority: i32,
@@ -83,7 +156,7 @@ impl Default for LoopConfig {
     }
 }
 
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct ControllerConfig {
     /// The controller `.fmu` (FMI 2 or 3 Co-Simulation).
@@ -91,9 +164,29 @@ pub struct ControllerConfig {
     /// Parameter overrides by variable name (Real, Integer or Boolean).
     #[serde(default)]
     pub parameters: toml::Table,
+    /// Where the FMU runs (default: a child process).
+    #[serde(default = "default_isolation")]
+    pub isolation: Isolation,
+    /// How long after the cycle's wake-up the loop waits for the hosted
+    /// controller's outputs (s); later is `controller_hung`. Default: one
+    /// loop period; longer lets a cycle overrun (the deadlines it passes
+    /// are skipped) rather than fault on a host that is late once.
+    #[serde(default)]
+    pub step_deadline_s: Option<f64>,
 }
 
-#[derive(Debug, Clone, Deserialize)]
+fn default_isolation() -> Isolation {
+    Isolation::Process
+}
+
+impl ControllerConfig {
+    /// The step deadline in effect (s).
+    pub fn deadline(&self, period: f64) -> f64 {
+        self.step_deadline_s.unwrap_or(period)
+    }
+}
+
+#[derive(Debug, Clone, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct ReferenceConfig {
     /// X_r = [x, z, theta, psi] (m, rad).
@@ -111,7 +204,7 @@ impl Default for ReferenceConfig {
     }
 }
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Backend {
     /// Plant and leg FMUs in real time (the default).
@@ -120,7 +213,7 @@ pub enum Backend {
     Robot,
 }
 
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct IoConfig {
     #[serde(default = "default_backend")]
@@ -132,13 +225,13 @@ fn default_backend() -> Backend {
 }
 
 /// The servo amplifiers: force per volt of each actuator.
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct DriveConfig {
     pub newton_per_volt: [f64; 4],
 }
 
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct SafetyConfig {
     /// |u_i| above this (V) is a fault (the controller saturates below it).
@@ -164,10 +257,6 @@ pub struct SafetyConfig {
     /// "earlier", or a TOML file read by `robot::Robot::from_toml_file`.
     #[serde(default = "paper")]
     pub geometry: String,
-    /// Cycles at the start during which the voltage-rate limit is not
-    /// checked (the first command follows zero volts).
-    #[serde(default = "default_grace")]
-    pub startup_grace_cycles: u32,
     /// A fault reset is granted only when the controller's joint command
     /// q_d is within this distance (m) of the measured actuator lengths on
     /// every actuator, so that control resumes without a jump.
@@ -183,11 +272,7 @@ fn paper() -> String {
     "paper".into()
 }
 
-fn default_grace() -> u32 {
-    1
-}
-
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct SimConfig {
     pub plant_fmu: PathBuf,
@@ -198,7 +283,7 @@ pub struct SimConfig {
     pub leg_parameters: toml::Table,
 }
 
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct DaqNaviConfig {
     /// Path or name of `libbiodaq.so`.
@@ -215,7 +300,7 @@ pub struct DaqNaviConfig {
     pub home_m: [f64; 4],
 }
 
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct NatNetConfig {
     /// Motive's address (the command port is there).
@@ -262,7 +347,7 @@ fn auto() -> String {
     "auto".into()
 }
 
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct NetFtConfig {
     pub address: String,
@@ -305,7 +390,7 @@ fn max_gap() -> u32 {
 }
 
 /// Where the e-stop is read.
-#[derive(Debug, Clone, Default, Deserialize)]
+#[derive(Debug, Clone, Default, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct EStopConfig {
     /// An e-stop that is a file: the stop is active while the file exists
@@ -332,6 +417,7 @@ impl Config {
             source,
         })?;
         cfg.base_dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
+        cfg.source = path.to_path_buf();
         cfg.validate(path)?;
         Ok(cfg)
     }
@@ -364,169 +450,6 @@ impl Config {
     }
 
     fn validate(&self, path: &Path) -> Result<(), ConfigError> {
-        let bad = |field: &'static str, value: String, reason: &'static str| ConfigError::Invalid {
-            path: path.into(),
-            field,
-            value,
-            reason,
-        };
-        let l = &self.r#loop;
-        if !(l.period_s > 1e-4 && l.period_s <= 1.0) {
-            return Err(bad(
-                "loop.period_s",
-                l.period_s.to_string(),
-                "must be in (0.0001, 1] s",
-            ));
-        }
-        if !(0..=99).contains(&l.fifo_priority) {
-            return Err(bad(
-                "loop.fifo_priority",
-                l.fifo_priority.to_string(),
-                "must be 0..=99",
-            ));
-        }
-        if self
-            .drives
-            .newton_per_volt
-            .iter()
-            .any(|&k| !(k.is_finite() && k > 0.0))
-        {
-            return Err(bad(
-                "drives.newton_per_volt",
-                format!("{:?}", self.drives.newton_per_volt),
-                "must be positive",
-            ));
-        }
-        let s = &self.safety;
-        if !(s.voltage_limit > 0.0 && s.voltage_limit <= 10.0) {
-            return Err(bad(
-                "safety.voltage_limit",
-                s.voltage_limit.to_string(),
-                "must be in (0, 10] V (the card's range)",
-            ));
-        }
-        if !(s.voltage_rate_limit > 0.0) {
-            return Err(bad(
-                "safety.voltage_rate_limit",
-                s.voltage_rate_limit.to_string(),
-                "must be positive",
-            ));
-        }
-        for i in 0..4 {
-            if !(s.q_min[i] < s.q_max[i]) {
-                return Err(bad(
-                    "safety.q_min/q_max",
-                    format!("{:?} / {:?}", s.q_min, s.q_max),
-                    "need q_min < q_max",
-                ));
-            }
-        }
-        if s.wrench_limit
-            .iter()
-            .chain(s.encoder_max_step.iter())
-            .any(|&v| !(v > 0.0))
-        {
-            return Err(bad(
-                "safety.wrench_limit/encoder_max_step",
-                format!("{:?} {:?}", s.wrench_limit, s.encoder_max_step),
-                "must be positive",
-            ));
-        }
-        if !(s.reset_tolerance_m > 0.0 && s.reset_tolerance_m.is_finite()) {
-            return Err(bad(
-                "safety.reset_tolerance_m",
-                s.reset_tolerance_m.to_string(),
-                "must be a positive, finite length in m",
-            ));
-        }
-        match self.io.backend {
-            Backend::Sim => {
-                if self.sim.is_none() {
-                    return Err(ConfigError::MissingSection {
-                        path: path.into(),
-                        backend: "sim",
-                        section: "sim",
-                    });
-                }
-            }
-            Backend::Robot => {
-                for (present, section) in [
-                    (self.daqnavi.is_some(), "daqnavi"),
-                    (self.natnet.is_some(), "natnet"),
-                    (self.netft.is_some(), "netft"),
-                ] {
-                    if !present {
-                        return Err(ConfigError::MissingSection {
-                            path: path.into(),
-                            backend: "robot",
-                            section,
-                        });
-                    }
-                }
-            }
-        }
-        if let Some(d) = &self.daqnavi {
-            // bdaqctrl.h: MAX_CNTR_CH_COUNT 8, MAX_AO_CH_COUNT 128.
-            let distinct = |c: &[i32; 4]| (0..4).all(|i| (i + 1..4).all(|j| c[i] != c[j]));
-            if !distinct(&d.counter_channels)
-                || d.counter_channels.iter().any(|&c| !(0..8).contains(&c))
-            {
-                return Err(bad(
-                    "daqnavi.counter_channels",
-                    format!("{:?}", d.counter_channels),
-                    "must be four distinct channels 0..=7",
-                ));
-            }
-            if !distinct(&d.ao_channels) || d.ao_channels.iter().any(|&c| !(0..128).contains(&c)) {
-                return Err(bad(
-                    "daqnavi.ao_channels",
-                    format!("{:?}", d.ao_channels),
-                    "must be four distinct channels 0..=127",
-                ));
-            }
-            if d.metres_per_count
-                .iter()
-                .any(|&m| !(m.is_finite() && m != 0.0))
-            {
-                return Err(bad(
-                    "daqnavi.metres_per_count",
-                    format!("{:?}", d.metres_per_count),
-                    "must be finite and non-zero",
-                ));
-            }
-        }
-        if let Some(n) = &self.natnet {
-            if n.version != "auto" && crate::natnet::parse_version(&n.version).is_none() {
-                return Err(bad(
-                    "natnet.version",
-                    n.version.clone(),
-                    "must be \"auto\" or 3.x / 4.x, e.g. \"4.1\"",
-                ));
-            }
-            if !(n.max_age_s > 0.0) {
-                return Err(bad(
-                    "natnet.max_age_s",
-                    n.max_age_s.to_string(),
-                    "must be positive",
-                ));
-            }
-        }
-        if let Some(f) = &self.netft {
-            if !(f.counts_per_force > 0.0 && f.counts_per_torque > 0.0) {
-                return Err(bad(
-                    "netft.counts_per_force/torque",
-                    format!("{} {}", f.counts_per_force, f.counts_per_torque),
-                    "must be positive",
-                ));
-            }
-            if !(f.max_age_s > 0.0) {
-                return Err(bad(
-                    "netft.max_age_s",
-                    f.max_age_s.to_string(),
-                    "must be positive",
-                ));
-            }
-        }
-        Ok(())
+        crate::validate::check(self).map_err(|e| e.at(path))
     }
 }

@@ -31,16 +31,14 @@ pub struct Controller {
 }
 
 impl Controller {
-    /// Applies the parameters (t_s = the loop period unless overridden),
-    /// initialises at t = 0 and resolves every variable the loop moves.
+    /// Applies the parameters, initialises at t = 0 and resolves every
+    /// variable the loop moves. The FMU's own `t_s` is left alone: the
+    /// session refuses to start when it differs from the loop period
+    /// (`session::check_controller`), it is never overridden silently.
     pub fn new(
         mut model: Box<dyn Model>,
-        period: f64,
         parameters: &toml::Table,
     ) -> Result<Controller, ModelError> {
-        if model.find("t_s").is_ok() && !parameters.contains_key("t_s") {
-            model.set_start("t_s", &toml::Value::Float(period))?;
-        }
         apply_parameters(model.as_mut(), parameters)?;
         let names = |a: &[&str]| a.iter().map(|s| s.to_string()).collect::<Vec<_>>();
         let inputs = Group::new(model.as_ref(), &names(&INPUTS))?;
@@ -144,6 +142,12 @@ impl Controller {
 
     pub fn log_values(&self) -> &[f64] {
         &self.log_values
+    }
+
+    /// How many of `log_values` change every step (inputs and outputs); the
+    /// rest are the parameters, read once.
+    pub fn varying_len(&self) -> usize {
+        self.logged.len()
     }
 
     pub fn terminate(&mut self) {

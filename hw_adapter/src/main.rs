@@ -4,7 +4,8 @@
 //! runs the loop; `hw_adapter loopback natnet|netft ...` serves the sensor
 //! wire formats on 127.0.0.1 for bench checks and the cross-check tests.
 
-use std::path::PathBuf;
+use std::io::Write as _;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::{Duration, Instant};
 
@@ -44,6 +45,15 @@ enum Command {
         /// Summary JSON (cycles, overruns, latencies, faults).
         #[arg(long)]
         summary: Option<PathBuf>,
+    },
+    /// Host the controller FMU for a running `run` (started by it, not by hand).
+    #[command(hide = true)]
+    HostController {
+        #[arg(long)]
+        config: PathBuf,
+        /// The shared region's file descriptor.
+        #[arg(long)]
+        shm_fd: i32,
     },
     /// Serve a sensor's wire format on 127.0.0.1.
     Loopback {
@@ -101,6 +111,15 @@ fn main() -> ExitCode {
             log,
             summary,
         } => run(config, duration, log, summary),
+        Command::HostController { config, shm_fd } => {
+            match hw_adapter::isolation::host::serve(&config, shm_fd) {
+                Ok(()) => ExitCode::SUCCESS,
+                Err(e) => {
+                    eprintln!("hw_adapter host-controller: error: {e}");
+                    ExitCode::FAILURE
+                }
+            }
+        }
         Command::Loopback { server } => match serve(server) {
             Ok(()) => ExitCode::SUCCESS,
             Err(e) => {
@@ -111,10 +130,29 @@ fn main() -> ExitCode {
     }
 }
 
-fn write_json(path: &PathBuf, value: &serde_json::Value) -> Result<(), String> {
+/// Writes the summary atomically: a temporary file in the same directory,
+/// then a rename over the target, so a reader sees the old or the new
+/// summary, never half of one.
+fn write_json(path: &Path, value: &serde_json::Value) -> Result<(), String> {
     let text = serde_json::to_string_pretty(value).map_err(|e| e.to_string())?;
-    std::fs::write(path, text + "\n")
-        .map_err(|e| format!("cannot write summary {}: {e}", path.display()))
+    let name = path
+        .file_name()
+        .ok_or_else(|| format!("summary {}: not a file name", path.display()))?;
+    let mut tmp_name = std::ffi::OsString::from(".");
+    tmp_name.push(name);
+    tmp_name.push(".tmp");
+    let tmp = path.with_file_name(tmp_name);
+    let write = || -> std::io::Result<()> {
+        let mut f = std::fs::File::create(&tmp)?;
+        f.write_all(text.as_bytes())?;
+        f.write_all(b"\n")?;
+        f.sync_all()?;
+        std::fs::rename(&tmp, path)
+    };
+    write().map_err(|e| {
+        let _ = std::fs::remove_file(&tmp);
+        format!("cannot write summary {}: {e}", path.display())
+    })
 }
 
 fn run(
@@ -123,6 +161,7 @@ fn run(
     log: Option<PathBuf>,
     summary: Option<PathBuf>,
 ) -> ExitCode {
+    hw_adapter::rt::signals::ignore_file_size_limit();
     let cfg = match Config::from_file(&config) {
         Ok(c) => c,
         Err(e) => {
@@ -134,19 +173,41 @@ fn run(
         eprintln!("hw_adapter: error: --duration must be positive");
         return ExitCode::FAILURE;
     }
+    // The summary's place is proven writable before anything is opened: a
+    // run that cannot report does not start. It says "running" until the
+    // end, so a killed adapter leaves that, not nothing.
+    if let Some(p) = &summary {
+        let v = serde_json::json!({
+            "stop_reason": "running",
+            "config": config.display().to_string(),
+        });
+        if let Err(e) = write_json(p, &v) {
+            eprintln!("hw_adapter: error: {e}; nothing was opened");
+            return ExitCode::FAILURE;
+        }
+    }
+    let host_executable = match std::env::current_exe() {
+        Ok(p) => Some(p),
+        Err(e) => {
+            eprintln!("hw_adapter: warning: cannot find this executable ({e}): only controller.isolation = \"in_process\" can run");
+            None
+        }
+    };
     let opts = RunOptions {
         duration,
         handle_signals: true,
         realtime: true,
+        host_executable,
     };
     match session::run(&cfg, &opts, log.as_deref()) {
         Ok(s) => {
             eprintln!(
-                "hw_adapter: {} cycles of {} ms ({}), {} overruns, {} missed deadlines; wake-up latency median {:.1} us, \
+                "hw_adapter: {} cycles of {} ms ({}, controller {}), {} overruns, {} missed deadlines; wake-up latency median {:.1} us, \
                  p99 {:.1} us, worst {:.1} us; worst cycle time {:.1} us; SCHED_FIFO {}, memory locked {}; stop: {}",
                 s.cycles,
                 s.period_s * 1e3,
                 s.backend,
+                s.controller_isolation,
                 s.overruns,
                 s.missed_deadlines,
                 s.wake_latency_median_us,
@@ -181,14 +242,14 @@ fn run(
         Err(e) => {
             let fault = e.fault();
             eprintln!("hw_adapter: error: {e}");
-            eprintln!("hw_adapter: nothing was energised; fault: {fault}");
+            eprintln!("hw_adapter: the loop did not start, nothing was energised; fault: {fault}");
             if let Some(p) = &summary {
                 let v = serde_json::json!({
-                    "cycles": 0, "overruns": 0,
-                    "wake_latency_median_us": null, "wake_latency_max_us": null, "cycle_time_max_us": null,
+                    "cycles": 0,
                     "faults": [fault.name()],
                     "fault_details": [{"name": fault.name(), "detail": fault.to_string(), "cycle": 0, "time": 0.0}],
                     "stop_reason": "setup_failed",
+                    "final_volts": [0.0, 0.0, 0.0, 0.0],
                     "error": e.to_string(),
                 });
                 if let Err(e) = write_json(p, &v) {

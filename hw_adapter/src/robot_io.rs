@@ -103,6 +103,9 @@ impl Backend for RobotIo {
             detail: e.to_string(),
         })
     }
+    fn drives_hardware(&self) -> bool {
+        true
+    }
     fn estop_active(&mut self) -> bool {
         self.daq.estop_input().unwrap_or(false) || self.estop_file.active()
     }

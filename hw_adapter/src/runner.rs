@@ -2,15 +2,17 @@
 //! controller doStep -> safety -> write drives -> log, and the summary.
 
 use std::path::Path;
+use std::time::Duration;
 
 use serde::Serialize;
 
 use crate::backend::Backend;
-use crate::config::Config;
-use crate::controller::Controller;
+use crate::config::{Config, LogErrorPolicy};
 use crate::csvlog::{CsvLog, LogError};
+use crate::isolation::{ControllerLink, ExchangeSummary, StepOutcome};
 use crate::rt::{self, clock, signals, stats::Timing, stats::TimingSummary, RtSetup};
 use crate::safety::{Fault, Gravity, Safety};
+use crate::watchdog::Watchdog;
 
 /// Options of one run.
 #[derive(Debug, Clone, Default)]
@@ -21,6 +23,8 @@ pub struct RunOptions {
     pub handle_signals: bool,
     /// Apply mlockall / SCHED_FIFO from the config.
     pub realtime: bool,
+    /// The `hw_adapter` executable that hosts an out-of-process controller.
+    pub host_executable: Option<std::path::PathBuf>,
 }
 
 #[derive(Debug, Clone, Serialize)]
@@ -53,9 +57,15 @@ pub struct Summary {
     pub cycle_time_max_us: f64,
     pub faults: Vec<String>,
     pub fault_details: Vec<FaultEntry>,
-    /// How the run ended: "duration", "SIGINT", "SIGTERM", "estop".
+    /// How the run ended: "duration", "SIGINT", "SIGTERM", "estop",
+    /// "watchdog", "log_write".
     pub stop_reason: String,
+    /// The volts last written successfully to each drive.
     pub final_volts: [f64; 4],
+    /// Where the controller ran: "process" or "in_process".
+    pub controller_isolation: String,
+    /// The shared-memory exchange's cost per cycle (out of process).
+    pub exchange: Option<ExchangeSummary>,
     pub realtime: RtSetup,
     pub log_rows: u64,
     pub log_rows_dropped: u64,
@@ -104,6 +114,8 @@ impl Summary {
                 .collect(),
             stop_reason: String::new(),
             final_volts: [0.0; 4],
+            controller_isolation: String::new(),
+            exchange: None,
             realtime: rt,
             log_rows: 0,
             log_rows_dropped: 0,
@@ -134,6 +146,8 @@ pub enum RunError {
     Geometry(robot::GeometryError),
     #[error("cannot install signal handlers: {0}")]
     Signals(std::io::Error),
+    #[error("cannot start the watchdog process: {0}")]
+    Watchdog(std::io::Error),
 }
 
 /// The robot.* columns of the measured signals, in the order of Reading.
@@ -152,17 +166,20 @@ pub struct NoHook;
 impl CycleHook for NoHook {}
 
 /// Runs the loop until the duration, a signal or the e-stop ends it. On
-/// every way out, zero volts are written last.
+/// every way out, zero volts are written last. Errors are returned only for
+/// what fails before the loop starts (nothing energised then); whatever
+/// fails later is a fault in the summary.
 pub fn run(
     cfg: &Config,
     backend: &mut dyn Backend,
-    controller: &mut Controller,
+    controller: &mut dyn ControllerLink,
     opts: &RunOptions,
     log_path: Option<&Path>,
     hook: &mut dyn CycleHook,
 ) -> Result<Summary, RunError> {
     let period = cfg.r#loop.period_s;
     let period_ns = (period * 1e9).round() as i64;
+    let step_deadline_ns = (cfg.controller.deadline(period) * 1e9).round() as i64;
     if opts.handle_signals {
         signals::install().map_err(RunError::Signals)?;
     }
@@ -184,10 +201,6 @@ pub fn run(
         .iter()
         .map(|s| s.to_string()),
     );
-    let mut log = match log_path {
-        Some(p) => Some(CsvLog::create(p, &columns)?),
-        None => None,
-    };
     let max_cycles = opts.duration.map(|d| (d / period).round() as u64);
     let mut timing = Timing::new();
     let rt = if opts.realtime {
@@ -205,10 +218,42 @@ pub fn run(
     let gravity = Gravity::from_config(&cfg.safety, |p| cfg.resolve(std::path::Path::new(p)))
         .map_err(RunError::Geometry)?;
     let mut safety = Safety::new(&cfg.safety, gravity, cfg.drives.newton_per_volt, period);
+    // The watchdog is forked before the log thread exists and before any
+    // volts but zero are written; it shares the open output card.
+    let watchdog = if backend.drives_hardware() {
+        let zero = &mut || backend.write([0.0; 4]).is_ok();
+        Some(Watchdog::start(cfg.watchdog.timeout_s, zero).map_err(RunError::Watchdog)?)
+    } else {
+        None
+    };
+    let mut log = match log_path {
+        Some(p) => match CsvLog::create(
+            p,
+            &columns,
+            Duration::from_secs_f64(cfg.log.flush_interval_s),
+        ) {
+            Ok(l) => Some(l),
+            Err(e) => {
+                if let Some(w) = watchdog {
+                    w.finish();
+                }
+                return Err(RunError::Log(e));
+            }
+        },
+        None => None,
+    };
+    let stop_signal = || {
+        if opts.handle_signals {
+            signals::stop_signal()
+        } else {
+            None
+        }
+    };
     let mut step: u64 = 0;
     let mut missed: u64 = 0;
     let mut slot: i64 = 1;
     let mut stop_reason = String::from("duration");
+    let mut last_written = [0.0; 4];
     let start = clock::now_ns();
     loop {
         if max_cycles.is_some_and(|m| step >= m) {
@@ -217,6 +262,9 @@ pub fn run(
         let deadline = start + slot * period_ns;
         clock::sleep_until(deadline, || signals::stop_signal().is_some());
         let wake = clock::now_ns();
+        if let Some(w) = &watchdog {
+            w.beat();
+        }
         let latency = wake - deadline;
         let t = step as f64 * period;
 
@@ -227,36 +275,73 @@ pub fn run(
         let reading = backend.read(t);
         let estop = backend.estop_active();
         safety.observe(step, t, &reading, estop);
-        let stop = if opts.handle_signals {
-            signals::stop_signal()
-        } else {
-            None
-        };
-        if let Some(sig) = stop {
+        let mut stop: Option<String> = None;
+        if let Some(sig) = stop_signal() {
             safety.raise(Fault::Signal { signal: sig });
+            stop = Some(sig.to_string());
         }
-        let stepped = controller.step(t, period, &cfg.reference, &reading);
-        safety.note_command(controller.joint_command());
-        let u = match stepped {
-            Ok(u) => {
+        if let Some(silent_ms) = watchdog.as_ref().and_then(|w| w.tripped()) {
+            safety.raise(Fault::Watchdog { silent_ms });
+            stop.get_or_insert_with(|| "watchdog".into());
+        }
+        if let Some(detail) = log.as_mut().and_then(|l| l.failure()) {
+            let f = Fault::LogWrite { detail };
+            match cfg.log.on_error {
+                LogErrorPolicy::Stop => {
+                    safety.raise(f);
+                    stop.get_or_insert_with(|| "log_write".into());
+                }
+                LogErrorPolicy::Continue => safety.record(f),
+            }
+        }
+        // Once the run is ending the controller's answer is not needed.
+        let outcome = if stop.is_some() {
+            StepOutcome::Unavailable
+        } else {
+            controller.step(
+                t,
+                period,
+                &cfg.reference,
+                &reading,
+                wake + step_deadline_ns,
+                &stop_signal,
+            )
+        };
+        let u = match outcome {
+            StepOutcome::Volts(u) => {
+                safety.note_command(controller.joint_command());
                 if !safety.faulted() {
                     safety.check_command(u);
                 }
                 u
             }
-            Err(e) => {
-                safety.raise(Fault::Controller {
-                    detail: e.to_string(),
-                });
+            StepOutcome::Failed(f) => {
+                safety.note_command(None);
+                safety.raise(f);
+                [0.0; 4]
+            }
+            StepOutcome::Unavailable => {
+                safety.note_command(None);
+                [0.0; 4]
+            }
+            StepOutcome::Stopped(sig) => {
+                safety.note_command(None);
+                safety.raise(Fault::Signal { signal: sig });
+                stop = Some(sig.to_string());
                 [0.0; 4]
             }
         };
         let mut volts = safety.output(u, reading.q_c.value);
-        if let Err(f) = backend.write(volts) {
-            safety.raise(f);
-            volts = [0.0; 4];
-            // A failed write leaves the outputs unknown: try zero once more.
-            let _ = backend.write(volts);
+        match backend.write(volts) {
+            Ok(()) => last_written = volts,
+            Err(f) => {
+                safety.raise(f);
+                volts = [0.0; 4];
+                // A failed write leaves the outputs unknown: try zero once more.
+                if backend.write(volts).is_ok() {
+                    last_written = volts;
+                }
+            }
         }
         let end = clock::now_ns();
         let cycle_ns = end - wake;
@@ -289,8 +374,8 @@ pub fn run(
             slot += 1;
             missed += 1;
         }
-        if let Some(sig) = stop {
-            stop_reason = sig.to_string();
+        if let Some(reason) = stop {
+            stop_reason = reason;
             break;
         }
         if estop {
@@ -300,27 +385,49 @@ pub fn run(
     }
     // Whatever ended the run, the drives get zero volts last.
     let final_write = backend.write([0.0; 4]);
-    controller.terminate();
+    if final_write.is_ok() {
+        last_written = [0.0; 4];
+    }
+    if let Some(w) = watchdog {
+        w.finish();
+    }
+    controller.finish();
     let mut summary = Summary::new(backend.name(), period, timing.summary(), &safety, rt);
     summary.stop_reason = stop_reason;
     summary.missed_deadlines = missed;
     summary.newton_per_volt = cfg.drives.newton_per_volt;
     summary.voltage_limit = cfg.safety.voltage_limit;
     summary.geometry = cfg.safety.geometry.clone();
-    summary.final_volts = [0.0; 4];
-    if let Err(f) = final_write {
+    summary.final_volts = last_written;
+    summary.controller_isolation = controller.isolation().into();
+    summary.exchange = controller.exchange();
+    let mut late_fault = |f: Fault| {
         // Recorded, not raised: the run is over and nothing else can be written.
+        if !summary.faults.iter().any(|n| n == f.name()) {
+            summary.faults.push(f.name().into());
+        }
         summary.fault_details.push(FaultEntry {
             name: f.name().into(),
             detail: f.to_string(),
             cycle: step,
             time: step as f64 * period,
         });
+    };
+    if let Err(f) = final_write {
+        late_fault(f);
     }
-    summary.backend_statistics = backend.statistics();
+    let mut log_rows = (0, 0);
     if let Some(l) = log {
-        summary.log_rows_dropped = l.dropped;
-        summary.log_rows = l.finish()?;
+        let dropped = l.dropped;
+        match l.finish() {
+            Ok(rows) => log_rows = (rows, dropped),
+            Err(e) => late_fault(Fault::LogWrite {
+                detail: e.to_string(),
+            }),
+        }
     }
+    summary.log_rows = log_rows.0;
+    summary.log_rows_dropped = log_rows.1;
+    summary.backend_statistics = backend.statistics();
     Ok(summary)
 }

@@ -9,9 +9,10 @@
 use std::path::Path;
 
 use crate::backend::Backend;
-use crate::config::{Backend as BackendKind, Config};
+use crate::config::{Backend as BackendKind, Config, Isolation};
 use crate::controller::Controller;
 use crate::fmu::FmuModel;
+use crate::isolation::{ControllerLink, Hosted, HostedError};
 use crate::model::ModelError;
 use crate::robot_io::{EStopFile, RobotIo, RobotIoError};
 use crate::runner::{self, NoHook, RunError, RunOptions, Summary};
@@ -28,6 +29,16 @@ pub enum SessionError {
     Robot(#[from] RobotIoError),
     #[error(transparent)]
     Run(#[from] RunError),
+    #[error(transparent)]
+    Hosted(#[from] HostedError),
+    #[error("controller FMU {path} does not fit config {config}: {detail}")]
+    Inconsistent {
+        path: String,
+        config: String,
+        detail: String,
+    },
+    #[error("controller.isolation = \"process\" needs the hw_adapter executable to host the FMU")]
+    NoHostExecutable,
 }
 
 impl SessionError {
@@ -41,7 +52,13 @@ impl SessionError {
                 detail: e.to_string(),
             },
             SessionError::Robot(e) => e.fault(),
-            SessionError::Run(e) => Fault::Controller {
+            SessionError::Run(RunError::Log(e)) => Fault::LogWrite {
+                detail: e.to_string(),
+            },
+            e @ (SessionError::Run(_)
+            | SessionError::Hosted(_)
+            | SessionError::Inconsistent { .. }
+            | SessionError::NoHostExecutable) => Fault::Controller {
                 detail: e.to_string(),
             },
         }
@@ -77,33 +94,114 @@ pub fn open_backend(cfg: &Config) -> Result<Box<dyn Backend>, SessionError> {
     }
 }
 
-pub fn open_controller(cfg: &Config) -> Result<Controller, SessionError> {
+/// Opens the controller FMU in this process (what the host process runs,
+/// and the `in_process` mode).
+pub fn open_controller_in_process(cfg: &Config) -> Result<Controller, SessionError> {
     let path = cfg.resolve(&cfg.controller.fmu);
     let shown = path.display().to_string();
     let model = FmuModel::open(&path, "controller").map_err(|source| SessionError::Controller {
         path: shown.clone(),
         source,
     })?;
-    Controller::new(
-        Box::new(model),
-        cfg.r#loop.period_s,
-        &cfg.controller.parameters,
-    )
-    .map_err(|source| SessionError::Controller {
-        path: shown,
-        source,
+    Controller::new(Box::new(model), &cfg.controller.parameters).map_err(|source| {
+        SessionError::Controller {
+            path: shown,
+            source,
+        }
     })
 }
 
-/// Opens everything and runs the loop. The drives are opened last-but-one
-/// and the controller first, so a bad FMU never energises anything.
+/// Opens the controller where `controller.isolation` says, and checks it
+/// against the configuration (`check_controller`). `host` is the
+/// `hw_adapter` executable that hosts an out-of-process FMU.
+pub fn open_controller(
+    cfg: &Config,
+    host: Option<&Path>,
+) -> Result<Box<dyn ControllerLink>, SessionError> {
+    let link: Box<dyn ControllerLink> = match cfg.controller.isolation {
+        Isolation::InProcess => Box::new(open_controller_in_process(cfg)?),
+        Isolation::Process => {
+            let exe = host.ok_or(SessionError::NoHostExecutable)?;
+            Box::new(Hosted::spawn(cfg, exe)?)
+        }
+    };
+    check_controller(cfg, &link.log_columns(), link.log_values()).map_err(|detail| {
+        SessionError::Inconsistent {
+            path: cfg.resolve(&cfg.controller.fmu).display().to_string(),
+            config: cfg.source.display().to_string(),
+            detail,
+        }
+    })?;
+    Ok(link)
+}
+
+/// What the controller FMU must agree on with the configuration, from its
+/// parameters as initialised: its sample time `t_s` is the loop period (no
+/// silent override: the run does not start otherwise), its PD gains
+/// `Kp1..4` / `Kd1..4` have the sign of the hold's, its `forcePerVolt1..4`
+/// are the drives' `newton_per_volt`, and its saturation `u_max` lies
+/// within `safety.voltage_limit`. A parameter the FMU lacks is not checked.
+pub fn check_controller(cfg: &Config, columns: &[String], values: &[f64]) -> Result<(), String> {
+    let get = |name: &str| {
+        let col = format!("controller.{name}");
+        columns.iter().position(|c| *c == col).map(|i| values[i])
+    };
+    let period = cfg.r#loop.period_s;
+    if let Some(t_s) = get("t_s") {
+        if (t_s - period).abs() > 1e-9 * period {
+            return Err(format!(
+                "its t_s = {t_s} s differs from loop.period_s = {period} s; set \
+                 controller.parameters.t_s = {period} or loop.period_s = {t_s} (the controller \
+                 must step once per loop cycle)"
+            ));
+        }
+    }
+    let s = &cfg.safety;
+    for i in 0..4 {
+        for (gain, hold, key) in [
+            ("Kp", s.hold_kp[i], "hold_kp"),
+            ("Kd", s.hold_kd[i], "hold_kd"),
+        ] {
+            if let Some(k) = get(&format!("{gain}{}", i + 1)) {
+                if !k.is_finite() || k.signum() != hold.signum() {
+                    return Err(format!(
+                        "its {gain}{} = {k} has not the sign of safety.{key}[{i}] = {hold}",
+                        i + 1
+                    ));
+                }
+            }
+        }
+        if let Some(k) = get(&format!("forcePerVolt{}", i + 1)) {
+            let npv = cfg.drives.newton_per_volt[i];
+            if (k - npv).abs() > 1e-6 * npv.abs() {
+                return Err(format!(
+                    "its forcePerVolt{} = {k} N/V differs from drives.newton_per_volt[{i}] = {npv}",
+                    i + 1
+                ));
+            }
+        }
+    }
+    if let Some(u_max) = get("u_max") {
+        if !(u_max.is_finite() && u_max <= s.voltage_limit) {
+            return Err(format!(
+                "its u_max = {u_max} V exceeds safety.voltage_limit = {} V (every saturated \
+                 command would be a fault)",
+                s.voltage_limit
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// Opens everything and runs the loop. The controller is opened first and
+/// the drives last, so a bad FMU never energises anything.
 pub fn run(cfg: &Config, opts: &RunOptions, log: Option<&Path>) -> Result<Summary, SessionError> {
-    let mut controller = open_controller(cfg)?;
+    let mut controller = open_controller(cfg, opts.host_executable.as_deref())?;
     let mut backend = open_backend(cfg)?;
     Ok(runner::run(
         cfg,
         backend.as_mut(),
-        &mut controller,
+        controller.as_mut(),
         opts,
         log,
         &mut NoHook,

@@ -1,5 +1,6 @@
-//! SIGINT and SIGTERM end the run (zero volts written); SIGUSR1 asks the
-//! safety layer for a reset. The handlers only set atomics.
+//! SIGINT and SIGTERM end the run (zero volts written) within a cycle,
+//! whatever the controller does (the loop never blocks on it); SIGUSR1 asks
+//! the safety layer for a reset. The handlers only set atomics.
 
 use std::sync::atomic::{AtomicBool, AtomicI32, Ordering};
 
@@ -14,8 +15,11 @@ extern "C" fn on_signal(sig: libc::c_int) {
     }
 }
 
-/// Installs the handlers (without SA_RESTART, so sleeps wake up).
+/// Installs the handlers (without SA_RESTART, so sleeps wake up), and
+/// ignores SIGXFSZ: a log beyond the file-size limit is a `log_write`
+/// fault of the run (the write fails with EFBIG), not the adapter's death.
 pub fn install() -> std::io::Result<()> {
+    ignore_file_size_limit();
     for sig in [libc::SIGINT, libc::SIGTERM, libc::SIGUSR1] {
         // SAFETY: sigaction with a handler that only touches atomics.
         unsafe {
@@ -29,6 +33,13 @@ pub fn install() -> std::io::Result<()> {
         }
     }
     Ok(())
+}
+
+/// Ignores SIGXFSZ, so that a file beyond RLIMIT_FSIZE fails its write
+/// (EFBIG, reported) instead of killing the adapter.
+pub fn ignore_file_size_limit() {
+    // SAFETY: setting a disposition to SIG_IGN has no preconditions.
+    unsafe { libc::signal(libc::SIGXFSZ, libc::SIG_IGN) };
 }
 
 /// The stop signal received, if any.

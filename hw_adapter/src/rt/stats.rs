@@ -8,22 +8,35 @@
 
 const BINS: usize = 100_000; // 1 us bins up to 100 ms
 
+/// A 1 us histogram up to 100 ms with the exact maximum.
 #[derive(Debug, Clone)]
-struct Histogram {
+pub struct Histogram {
     bins: Vec<u32>,
     n: u64,
     max_ns: i64,
 }
 
+impl Default for Histogram {
+    fn default() -> Self {
+        Histogram::new()
+    }
+}
+
 impl Histogram {
-    fn new() -> Histogram {
+    pub fn new() -> Histogram {
         Histogram {
             bins: vec![0; BINS + 1],
             n: 0,
             max_ns: 0,
         }
     }
-    fn add(&mut self, ns: i64) {
+    pub fn count(&self) -> u64 {
+        self.n
+    }
+    pub fn max_us(&self) -> f64 {
+        self.max_ns as f64 / 1e3
+    }
+    pub fn add(&mut self, ns: i64) {
         let ns = ns.max(0);
         let i = ((ns / 1000) as usize).min(BINS);
         self.bins[i] = self.bins[i].saturating_add(1);
@@ -31,7 +44,7 @@ impl Histogram {
         self.max_ns = self.max_ns.max(ns);
     }
     /// The value (us, bin centre) below which a fraction `p` of the samples lie.
-    fn percentile_us(&self, p: f64) -> f64 {
+    pub fn percentile_us(&self, p: f64) -> f64 {
         if self.n == 0 {
             return 0.0;
         }

@@ -59,6 +59,16 @@ pub enum Fault {
     NonFinite { what: String },
     /// The controller FMU returned an error.
     Controller { detail: String },
+    /// The controller host process was killed by a signal (e.g. SIGSEGV).
+    ControllerCrashed { signal: String },
+    /// The controller host process did not answer by its step deadline.
+    ControllerHung { deadline_ms: f64 },
+    /// The controller host process exited on its own, with this status.
+    ControllerExited { status: i32 },
+    /// The watchdog process zeroed the drives: the loop's heartbeat stopped.
+    Watchdog { silent_ms: f64 },
+    /// The CSV log could not be written.
+    LogWrite { detail: String },
     /// The e-stop input is active.
     EStop,
     /// SIGINT or SIGTERM ended the run.
@@ -91,6 +101,11 @@ impl Fault {
             Fault::VoltageRate { .. } => "voltage_rate",
             Fault::NonFinite { .. } => "non_finite",
             Fault::Controller { .. } => "controller_error",
+            Fault::ControllerCrashed { .. } => "controller_crashed",
+            Fault::ControllerHung { .. } => "controller_hung",
+            Fault::ControllerExited { .. } => "controller_exited",
+            Fault::Watchdog { .. } => "watchdog",
+            Fault::LogWrite { .. } => "log_write",
             Fault::EStop => "estop",
             Fault::Signal { .. } => "signal",
             Fault::Simulation { .. } => "simulation_error",
@@ -119,6 +134,8 @@ impl Fault {
                 | Fault::Signal { .. }
                 | Fault::DriveWrite { .. }
                 | Fault::VendorLibrary { .. }
+                | Fault::Watchdog { .. }
+                | Fault::LogWrite { .. }
         )
     }
 }
@@ -174,6 +191,21 @@ impl fmt::Display for Fault {
             | Fault::SensorSetup { detail } => {
                 write!(f, "{n}: {detail}")
             }
+            Fault::ControllerCrashed { signal } => {
+                write!(f, "{n}: the controller host process was killed by {signal}")
+            }
+            Fault::ControllerHung { deadline_ms } => write!(
+                f,
+                "{n}: no controller outputs {deadline_ms:.1} ms after the cycle started; the host process was killed"
+            ),
+            Fault::ControllerExited { status } => {
+                write!(f, "{n}: the controller host process exited with status {status}")
+            }
+            Fault::Watchdog { silent_ms } => write!(
+                f,
+                "{n}: the watchdog process zeroed the drives after {silent_ms:.1} ms without a loop heartbeat"
+            ),
+            Fault::LogWrite { detail } => write!(f, "{n}: {detail}"),
             Fault::EStop => write!(f, "{n}: e-stop input active"),
             Fault::Signal { signal } => write!(f, "{n}: {signal} received"),
         }

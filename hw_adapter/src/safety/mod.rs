@@ -103,7 +103,10 @@ pub struct Safety {
     last_sound_q: Option<[f64; 4]>,
     prev_q: Option<[f64; 4]>,
     last_out: [f64; 4],
-    grace: u32,
+    /// Cycles left in which the written volts slew from the last written
+    /// ones toward the controller's command (at the start, from the 0 V of
+    /// the open, and after a reset, from the hold); None: not ramping.
+    ramp_left: Option<u32>,
     reset_requested: bool,
     /// The controller's latest joint command q_d (None: not reported).
     joint_command: Option<[f64; 4]>,
@@ -114,6 +117,12 @@ pub struct Safety {
     pub reset_refusals: Vec<ResetRefusal>,
     cycle: u64,
     time: f64,
+}
+
+/// Cycles a ramp may take: the time to slew the full voltage range.
+fn ramp_cycles(cfg: &SafetyConfig, period: f64) -> u32 {
+    let step = cfg.voltage_rate_limit * period;
+    (2.0 * cfg.voltage_limit / step).ceil().clamp(1.0, 10_000.0) as u32
 }
 
 fn limit_names() -> [&'static str; 4] {
@@ -140,7 +149,7 @@ impl Safety {
             last_sound_q: None,
             prev_q: None,
             last_out: [0.0; 4],
-            grace: cfg.startup_grace_cycles,
+            ramp_left: Some(ramp_cycles(cfg, period)),
             reset_requested: false,
             joint_command: None,
             resets: 0,
@@ -254,7 +263,7 @@ impl Safety {
                 None => {
                     self.active.clear();
                     self.state = DriveState::Run;
-                    self.grace = self.cfg.startup_grace_cycles;
+                    self.ramp_left = Some(ramp_cycles(&self.cfg, self.period));
                     self.last_sound_q = Some(r.q_c.value);
                     self.resets += 1;
                 }
@@ -272,6 +281,18 @@ impl Safety {
             self.raise(f);
         }
         !self.faulted()
+    }
+
+    /// Records a fault in the history without touching the drive state
+    /// (a failed log under `log.on_error = "continue"`).
+    pub fn record(&mut self, f: Fault) {
+        if !self.history.iter().any(|r| r.fault.name() == f.name()) {
+            self.history.push(FaultRecord {
+                fault: f,
+                cycle: self.cycle,
+                time: self.time,
+            });
+        }
     }
 
     /// Latches a fault and moves to the safe state it calls for.
@@ -312,7 +333,7 @@ impl Safety {
                     volts: v,
                     limit: self.cfg.voltage_limit,
                 });
-            } else if self.grace == 0 {
+            } else if self.ramp_left.is_none() {
                 let rate = (v - self.last_out[i]) / self.period;
                 if rate.abs() > self.cfg.voltage_rate_limit {
                     self.raise(Fault::VoltageRate {
@@ -328,30 +349,81 @@ impl Safety {
     /// The voltages to write this cycle: the controller's in Run, the safe
     /// state otherwise. `q` is this cycle's encoder reading (used by the hold).
     pub fn output(&mut self, controller_u: [f64; 4], q: [f64; 4]) -> [f64; 4] {
-        let out = match self.state {
-            DriveState::Run => controller_u,
-            DriveState::Zero => [0.0; 4],
-            DriveState::Hold(q_hold) => {
-                let mut u = [0.0; 4];
-                for i in 0..4 {
-                    let qdot = self.prev_q.map_or(0.0, |p| (q[i] - p[i]) / self.period);
-                    let force = self.cfg.hold_kp[i] * (q_hold[i] - q[i])
-                        - self.cfg.hold_kd[i] * qdot
-                        + self.hold_gravity[i];
-                    let v = force / self.newton_per_volt[i];
-                    u[i] = if v.is_finite() {
-                        v.clamp(-self.cfg.voltage_limit, self.cfg.voltage_limit)
-                    } else {
-                        0.0
-                    };
-                }
-                u
-            }
+        let ramped = match self.state {
+            DriveState::Run => self.ramped(controller_u),
+            _ => None,
+        };
+        let out = match (ramped, self.state) {
+            (Some(u), _) => u,
+            (None, DriveState::Hold(q_hold)) => self.hold(q_hold, q),
+            (None, _) => [0.0; 4],
         };
         self.prev_q = q.iter().all(|v| v.is_finite()).then_some(q);
-        self.grace = self.grace.saturating_sub(1);
         self.last_out = out;
         out
+    }
+
+    /// The position hold around `q_hold` at this cycle's lengths `q`.
+    fn hold(&self, q_hold: [f64; 4], q: [f64; 4]) -> [f64; 4] {
+        let mut u = [0.0; 4];
+        for i in 0..4 {
+            let qdot = self.prev_q.map_or(0.0, |p| (q[i] - p[i]) / self.period);
+            let force = self.cfg.hold_kp[i] * (q_hold[i] - q[i]) - self.cfg.hold_kd[i] * qdot
+                + self.hold_gravity[i];
+            let v = force / self.newton_per_volt[i];
+            u[i] = if v.is_finite() {
+                v.clamp(-self.cfg.voltage_limit, self.cfg.voltage_limit)
+            } else {
+                0.0
+            };
+        }
+        u
+    }
+
+    /// The controller's command slewed from the last written volts by at
+    /// most one rate-limit step while a ramp lasts; the ramp ends in the
+    /// first cycle the command is within one step, and a ramp that has not
+    /// converged in the time the full range takes is a `voltage_rate` fault.
+    fn ramped(&mut self, u: [f64; 4]) -> Option<[f64; 4]> {
+        let Some(left) = self.ramp_left else {
+            return Some(u);
+        };
+        let step = self.cfg.voltage_rate_limit * self.period;
+        let mut out = u;
+        let mut converged = true;
+        for i in 0..4 {
+            let d = u[i] - self.last_out[i];
+            if d.abs() > step {
+                converged = false;
+                out[i] = self.last_out[i] + step.copysign(d);
+            }
+        }
+        if converged {
+            self.ramp_left = None;
+        } else if left == 0 {
+            let i = (0..4)
+                .max_by(|&a, &b| {
+                    (u[a] - self.last_out[a])
+                        .abs()
+                        .total_cmp(&(u[b] - self.last_out[b]).abs())
+                })
+                .unwrap_or(0);
+            self.ramp_left = None;
+            self.raise(Fault::VoltageRate {
+                channel: i + 1,
+                volts_per_s: (u[i] - self.last_out[i]) / self.period,
+                limit: self.cfg.voltage_rate_limit,
+            });
+            return None;
+        } else {
+            self.ramp_left = Some(left - 1);
+        }
+        Some(out)
+    }
+
+    /// The last volts handed out by `output` (what the loop writes).
+    pub fn last_output(&self) -> [f64; 4] {
+        self.last_out
     }
 
     /// Names of every fault seen, first occurrence order, without repeats.
@@ -383,7 +455,6 @@ mod tests {
             hold_kd: [109.75, 109.75, 109.75, 17927.45],
             hold_gravity: None,
             geometry: "paper".into(),
-            startup_grace_cycles: 1,
             reset_tolerance_m: 0.002,
         }
     }

@@ -356,18 +356,20 @@ pub fn scratch(name: &str) -> PathBuf {
     PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(name)
 }
 
-/// A bounded run as the tests drive it: no signal handlers, no real-time setup.
+/// A bounded run as the tests drive it: no signal handlers, no real-time
+/// setup; a controller out of process is hosted by the built binary.
 pub fn run_for(duration_s: f64) -> RunOptions {
     RunOptions {
         duration: Some(duration_s),
         handle_signals: false,
         realtime: false,
+        host_executable: Some(env!("CARGO_BIN_EXE_hw_adapter").into()),
     }
 }
 
 /// The loop's controller around a controller double, at the config's 10 ms period.
 pub fn pd_controller(pd: PdDouble) -> Controller {
-    Controller::new(Box::new(pd), 0.01, &toml::Table::new()).unwrap()
+    Controller::new(Box::new(pd), &toml::Table::new()).unwrap()
 }
 
 /// The loopback sensors and the stand-in cards behind one robot backend.

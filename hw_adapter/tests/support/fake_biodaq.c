@@ -6,10 +6,21 @@
  * It emulates one PCI-1784 (4 up/down counters) and one PCI-1720 (4 analog
  * outputs) and records what the adapter did, through fake_* functions the
  * tests call. Written for these tests from the header's declarations.
+ *
+ * When FAKE_BIODAQ_WRITE_LOG names a file, every analog output write is
+ * also appended to it as one line "<CLOCK_REALTIME ns> <pid> <channel>
+ * <requested microvolts>", with write(2) on an O_APPEND descriptor (no buffering, no
+ * allocation: it survives a SIGKILL of the writer, and the adapter and its
+ * forked watchdog process append to the same card log).
  */
+#include <fcntl.h>
 #include <stdint.h>
+#include <stdio.h>
 #include <stddef.h>
+#include <stdlib.h>
 #include <string.h>
+#include <time.h>
+#include <unistd.h>
 #include <wchar.h>
 
 typedef void (*DAQ_FN)(void *);
@@ -111,6 +122,24 @@ static void *create(int32_t scenario) {
     return c;
 }
 
+static int write_log_fd = -2;
+
+/* Appends one line per written channel (async-signal-safe calls only). */
+static void log_write(int ch, double v) {
+    if (write_log_fd == -2) {
+        const char *p = getenv("FAKE_BIODAQ_WRITE_LOG");
+        write_log_fd = p ? open(p, O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644) : -1;
+    }
+    if (write_log_fd < 0) return;
+    struct timespec ts;
+    clock_gettime(CLOCK_REALTIME, &ts);
+    char line[96];
+    long mv = (long)(v * 1e6 + (v < 0 ? -0.5 : 0.5)); /* microvolts, integer formatting only */
+    int n = snprintf(line, sizeof line, "%lld %d %d %ld\n",
+                     (long long)ts.tv_sec * 1000000000LL + ts.tv_nsec, (int)getpid(), ch, mv);
+    if (n > 0) (void)!write(write_log_fd, line, (size_t)n);
+}
+
 /* ---- Ao ---- */
 static void *ao_get_channels(void *obj) { return &((Ctrl *)obj)->arr; }
 static uint32_t ao_channel_set_value_range(void *ch, int32_t vr) {
@@ -132,6 +161,7 @@ static uint32_t ao_write_any(void *obj, int32_t start, int32_t count, void *raw,
         /* 12-bit over +-10 V, as the PCI-1720 */
         long code = (long)((v + 10.0) / 20.0 * 4095.0 + 0.5);
         ao_volts[start + i] = code * 20.0 / 4095.0 - 10.0;
+        log_write(start + i, scaled[i]);
     }
     ++ao_writes;
     return Success;
