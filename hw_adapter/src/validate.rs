@@ -8,6 +8,7 @@
 //! per volt) is checked against this file when the FMU is opened
 //! (`session::check_controller`).
 
+use std::f64::consts::FRAC_PI_2;
 use std::net::{IpAddr, Ipv4Addr};
 use std::path::Path;
 
@@ -199,7 +200,7 @@ pub fn check(cfg: &Config) -> Check {
     parameters("controller.parameters", &c.parameters)?;
     if let Some(t) = c.parameters.get("t_s") {
         let ts = t.as_float().or_else(|| t.as_integer().map(|i| i as f64));
-        if ts.map_or(true, |ts| (ts - period).abs() > 1e-9 * period) {
+        if ts.is_none_or(|ts| (ts - period).abs() > 1e-9 * period) {
             return Err(Invalid::new(
                 "controller.parameters.t_s",
                 toml_text(t),
@@ -215,7 +216,7 @@ pub fn check(cfg: &Config) -> Check {
         real(
             &format!("reference.pose[{i}]"),
             r.pose[i],
-            closed(-1.5708, 1.5708, "rad"),
+            closed(-FRAC_PI_2, FRAC_PI_2, "rad"),
         )?;
     }
 

@@ -329,7 +329,7 @@ fn every_key_of_the_schema_is_in_the_complete_configuration_and_has_a_bad_value(
 fn every_bad_value_names_its_key_and_the_readme_table_is_current() {
     let t = table();
     for ((s, k, _), line) in BAD.iter().zip(t.lines().skip(2)) {
-        let msg = line.rsplit(" | ").nth(0).unwrap_or("");
+        let msg = line.rsplit(" | ").next().unwrap_or("");
         let section = s.split('.').next().unwrap();
         assert!(
             msg.contains(k) || msg.contains(section) || msg.contains("line"),
