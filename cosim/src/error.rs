@@ -55,6 +55,10 @@ pub enum CosimError {
     Input { input: PathBuf, message: String },
     #[error("{0}")]
     Usage(String),
+    #[error("t = {time} s: writing the results failed: {source}")]
+    Write { time: f64, source: std::io::Error },
+    #[error("t = {time} s: interrupted")]
+    Interrupted { time: f64 },
 }
 
 pub type Result<T> = std::result::Result<T, CosimError>;

@@ -15,6 +15,6 @@ pub mod ssp;
 pub mod system;
 
 pub use error::{CosimError, Result};
-pub use master::{simulate, Algorithm, Master, RunFailure, RunOptions, RunSummary};
-pub use results::Results;
+pub use master::{simulate, Algorithm, Master, RunFailure, RunOptions, RunStats, RunSummary};
+pub use results::{Cell, CsvSink, Results, RowSink};
 pub use system::SystemSpec;

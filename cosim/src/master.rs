@@ -14,7 +14,7 @@ use fmi_import::{FmiVersion, Instance, InstanceOptions, StepEnd, Value, VarType}
 use crate::error::{CosimError, Result};
 use crate::graph;
 use crate::input::InputTable;
-use crate::results::Results;
+use crate::results::{Cell, Results, RowSink};
 use crate::system::SystemSpec;
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -55,6 +55,9 @@ pub struct RunOptions {
     pub max_init_iterations: usize,
     /// FMI 3: let FMUs return early at events (the master then completes the step).
     pub early_return: bool,
+    /// Set from elsewhere (a signal handler) to stop the run at the next
+    /// communication point; the run then ends with [`CosimError::Interrupted`].
+    pub cancel: Option<&'static std::sync::atomic::AtomicBool>,
 }
 
 impl RunOptions {
@@ -76,7 +79,27 @@ impl RunOptions {
             init_tolerance: 1e-10,
             max_init_iterations: 1000,
             early_return: false,
+            cancel: None,
         }
+    }
+}
+
+/// What a finished run reports when its rows went to a [`RowSink`].
+#[derive(Debug, Clone)]
+pub struct RunStats {
+    /// Base communication steps taken.
+    pub steps: u64,
+    pub wall: Duration,
+    pub init_iterations: usize,
+    /// Simulated time reached.
+    pub end_time: f64,
+    /// A component that asked to end the simulation, and when.
+    pub terminated_by: Option<(String, f64)>,
+}
+
+impl RunStats {
+    pub fn real_time_factor(&self, start: f64) -> f64 {
+        (self.end_time - start) / self.wall.as_secs_f64().max(1e-12)
     }
 }
 
@@ -162,12 +185,17 @@ impl Signals {
         Slot { kind, index }
     }
 
-    fn as_f64(&self, s: Slot) -> f64 {
+    fn cell(&self, s: Slot) -> Cell {
         match s.kind {
-            Kind::Real => self.real[s.index],
-            Kind::Int => f64::from(self.int[s.index]),
-            Kind::Bool => f64::from(u8::from(self.boolean[s.index])),
-            Kind::Other => self.other[s.index].as_f64().unwrap_or(f64::NAN),
+            Kind::Real => Cell::Real(self.real[s.index]),
+            Kind::Int => Cell::Int(self.int[s.index].into()),
+            Kind::Bool => Cell::Bool(self.boolean[s.index]),
+            Kind::Other => match &self.other[s.index] {
+                Value::Real(x) => Cell::Real(*x),
+                Value::Integer(i) => Cell::Int(*i),
+                Value::Boolean(b) => Cell::Bool(*b),
+                Value::String(_) => Cell::Real(f64::NAN),
+            },
         }
     }
 
@@ -353,6 +381,8 @@ pub struct Master {
     /// Connection order (sources first), used for the initialization exchange.
     init_order: Vec<usize>,
     record: Vec<Slot>,
+    /// The row being recorded, reused.
+    row: Vec<Cell>,
     columns: Vec<String>,
     opts: RunOptions,
     /// (input table column, component, variable)
@@ -598,6 +628,7 @@ impl Master {
             sig,
             order,
             init_order,
+            row: vec![Cell::Real(0.0); record.len()],
             record,
             columns,
             opts,
@@ -615,10 +646,21 @@ impl Master {
         }
     }
 
-    fn record_row(&mut self, results: &mut Results, t: f64) {
-        results.push_time(t);
-        for s in &self.record {
-            results.push_value(self.sig.as_f64(*s));
+    fn record_row(&mut self, sink: &mut dyn RowSink, t: f64) -> Result<()> {
+        for (cell, s) in self.row.iter_mut().zip(&self.record) {
+            *cell = self.sig.cell(*s);
+        }
+        sink.write_row(t, &self.row)
+            .map_err(|source| CosimError::Write { time: t, source })
+    }
+
+    /// Stops the run at `t` if the cancel flag is set.
+    fn check_cancel(&self, t: f64) -> Result<()> {
+        match self.opts.cancel {
+            Some(flag) if flag.load(std::sync::atomic::Ordering::Relaxed) => {
+                Err(CosimError::Interrupted { time: t })
+            }
+            _ => Ok(()),
         }
     }
 
@@ -746,40 +788,75 @@ impl Master {
         &self.columns
     }
 
-    /// Initializes and runs to the stop time. `progress` gets the fraction done.
+    /// Initializes and runs to the stop time, keeping every row in memory.
+    /// `progress` gets the fraction done.
     pub fn run(
-        mut self,
+        self,
         progress: &mut dyn FnMut(f64),
     ) -> std::result::Result<RunSummary, Box<RunFailure>> {
-        let started = Instant::now();
         let mut results = Results::new(self.columns.clone());
         let every = self.opts.record_every;
         let rows = self.base_ticks.checked_div(every).unwrap_or(0) + 2;
-        results.reserve(rows as usize);
-        let init_iterations = match self.initialize() {
-            Ok(n) => n,
-            Err(error) => return Err(Box::new(RunFailure { error, results })),
-        };
-        let t0 = self.opts.start_time;
-        self.record_row(&mut results, t0);
-        let outcome = match self.opts.algorithm {
-            Algorithm::Jacobi => self.run_jacobi(&mut results, progress),
-            Algorithm::GaussSeidel => self.run_gauss_seidel(&mut results, progress),
-        };
-        for c in &mut self.comps {
-            let _ = c.inst.terminate();
-        }
-        match outcome {
-            Ok((steps, end_time, terminated_by)) => Ok(RunSummary {
+        results.reserve(usize::try_from(rows).unwrap_or(usize::MAX));
+        match self.run_into(&mut results, progress) {
+            Ok(stats) => Ok(RunSummary {
                 results,
-                steps,
-                wall: started.elapsed(),
-                init_iterations,
-                end_time,
-                terminated_by,
+                steps: stats.steps,
+                wall: stats.wall,
+                init_iterations: stats.init_iterations,
+                end_time: stats.end_time,
+                terminated_by: stats.terminated_by,
             }),
             Err(error) => Err(Box::new(RunFailure { error, results })),
         }
+    }
+
+    /// Initializes and runs to the stop time, handing each recorded row to
+    /// `sink` as it is computed (memory does not grow with the run). On an
+    /// error the rows before it are in the sink, and `finish` was called.
+    pub fn run_into(
+        mut self,
+        sink: &mut dyn RowSink,
+        progress: &mut dyn FnMut(f64),
+    ) -> Result<RunStats> {
+        let started = Instant::now();
+        let outcome = self.run_steps(sink, progress);
+        for c in &mut self.comps {
+            let _ = c.inst.terminate();
+        }
+        let finished = sink.finish().map_err(|source| CosimError::Write {
+            time: outcome.as_ref().map_or(f64::NAN, |o| o.1 .1),
+            source,
+        });
+        let (init_iterations, (steps, end_time, terminated_by)) = outcome?;
+        finished?;
+        Ok(RunStats {
+            steps,
+            wall: started.elapsed(),
+            init_iterations,
+            end_time,
+            terminated_by,
+        })
+    }
+
+    fn run_steps(
+        &mut self,
+        sink: &mut dyn RowSink,
+        progress: &mut dyn FnMut(f64),
+    ) -> Result<(usize, RunEnd)> {
+        sink.begin(&self.columns)
+            .map_err(|source| CosimError::Write {
+                time: self.opts.start_time,
+                source,
+            })?;
+        let init_iterations = self.initialize()?;
+        let t0 = self.opts.start_time;
+        self.record_row(sink, t0)?;
+        let end = match self.opts.algorithm {
+            Algorithm::Jacobi => self.run_jacobi(sink, progress)?,
+            Algorithm::GaussSeidel => self.run_gauss_seidel(sink, progress)?,
+        };
+        Ok((init_iterations, end))
     }
 
     // `is_multiple_of` needs Rust 1.87; the workspace's MSRV is 1.80.
@@ -817,7 +894,7 @@ impl Master {
 
     fn run_jacobi(
         &mut self,
-        results: &mut Results,
+        sink: &mut dyn RowSink,
         progress: &mut dyn FnMut(f64),
     ) -> Result<RunEnd> {
         let n = self.base_ticks;
@@ -830,7 +907,7 @@ impl Master {
                     }
                 }
                 if self.should_record(k) {
-                    self.record_row(results, t);
+                    self.record_row(sink, t)?;
                 }
             }
             self.apply_csv(t, Some(k))?;
@@ -843,18 +920,19 @@ impl Master {
                 for c in &mut self.comps {
                     c.publish(&mut self.sig, t1)?;
                 }
-                self.record_row(results, at.min(t1));
+                self.record_row(sink, at.min(t1))?;
                 return Ok((k + 1, at.min(t1), Some((who, at))));
             }
             if k % 256 == 0 {
                 progress(k as f64 / n as f64);
+                self.check_cancel(self.time(k + 1))?;
             }
         }
         let stop = self.opts.stop_time;
         for c in &mut self.comps {
             c.publish(&mut self.sig, stop)?;
         }
-        self.record_row(results, stop);
+        self.record_row(sink, stop)?;
         progress(1.0);
         Ok((n, stop, None))
     }
@@ -868,7 +946,7 @@ impl Master {
     /// step late).
     fn run_gauss_seidel(
         &mut self,
-        results: &mut Results,
+        sink: &mut dyn RowSink,
         progress: &mut dyn FnMut(f64),
     ) -> Result<RunEnd> {
         let n = self.base_ticks;
@@ -884,14 +962,15 @@ impl Master {
             }
             let t1 = self.time(k + 1);
             if let Some((who, at)) = terminated {
-                self.record_row(results, at.min(t1));
+                self.record_row(sink, at.min(t1))?;
                 return Ok((k + 1, at.min(t1), Some((who, at))));
             }
             if self.should_record(k + 1) {
-                self.record_row(results, t1);
+                self.record_row(sink, t1)?;
             }
             if k % 256 == 0 {
                 progress(k as f64 / n as f64);
+                self.check_cancel(self.time(k + 1))?;
             }
         }
         progress(1.0);

@@ -1,16 +1,73 @@
-//! Recorded trajectories and their CSV form (`time` then one column per variable).
+//! Recorded trajectories: rows of `time` plus one value per column, handed
+//! to a [`RowSink`] as they are computed.
+//!
+//! Two sinks: [`Results`] keeps every row in memory (for callers that
+//! analyse a run), [`CsvSink`] writes each row as it comes through a fixed
+//! buffer, so a run's memory does not grow with its length.
 
 use std::io::Write;
 use std::path::Path;
 
 use crate::error::{CosimError, Result};
 
-/// Rows of `time` plus one value per column, stored flat.
+/// One recorded value, in its variable's own type: integers stay integers
+/// (FMI 3 Int64/UInt64 exactly), booleans are written as 0/1.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Cell {
+    Real(f64),
+    Int(i64),
+    UInt(u64),
+    Bool(bool),
+}
+
+impl Cell {
+    /// The value as f64 (booleans 0/1; integers beyond 2^53 rounded).
+    pub fn as_f64(self) -> f64 {
+        match self {
+            Cell::Real(x) => x,
+            Cell::Int(i) => i as f64,
+            Cell::UInt(u) => u as f64,
+            Cell::Bool(b) => f64::from(u8::from(b)),
+        }
+    }
+
+    fn push_to(self, buf: &mut String) {
+        use std::fmt::Write as _;
+        match self {
+            Cell::Real(x) => push_number(buf, x),
+            Cell::Int(i) => {
+                let _ = write!(buf, "{i}");
+            }
+            Cell::UInt(u) => {
+                let _ = write!(buf, "{u}");
+            }
+            Cell::Bool(b) => buf.push(if b { '1' } else { '0' }),
+        }
+    }
+}
+
+/// Where a run's rows go, one at a time.
+pub trait RowSink {
+    /// Called once, before the first row, with the value columns (after `time`).
+    fn begin(&mut self, columns: &[String]) -> std::io::Result<()>;
+    /// One communication point.
+    fn write_row(&mut self, time: f64, values: &[Cell]) -> std::io::Result<()>;
+    /// Called once after the last row (also after a failed run).
+    fn finish(&mut self) -> std::io::Result<()> {
+        Ok(())
+    }
+}
+
+/// Rows of `time` plus one value per column, kept in memory, stored flat.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Results {
     pub columns: Vec<String>,
     data: Vec<f64>,
 }
+
+/// [`Results`] reserves room for at most this many values up front; beyond,
+/// it grows as rows come (a run's length says nothing about available memory).
+const RESERVE_LIMIT: usize = 1 << 22;
 
 impl Results {
     pub fn new(columns: Vec<String>) -> Results {
@@ -28,17 +85,11 @@ impl Results {
         self.data.len() / self.width()
     }
 
-    /// Reserves room for `rows` more rows (so recording does not reallocate).
+    /// Reserves room for `rows` more rows (so recording does not reallocate),
+    /// up to [`RESERVE_LIMIT`] values.
     pub fn reserve(&mut self, rows: usize) {
-        self.data.reserve(rows * self.width());
-    }
-
-    pub(crate) fn push_time(&mut self, t: f64) {
-        self.data.push(t);
-    }
-
-    pub(crate) fn push_value(&mut self, v: f64) {
-        self.data.push(v);
+        let values = rows.saturating_mul(self.width()).min(RESERVE_LIMIT);
+        self.data.reserve(values);
     }
 
     /// Row `i`: time then values.
@@ -69,11 +120,7 @@ impl Results {
     }
 
     pub fn write_to(&self, w: &mut impl Write) -> std::io::Result<()> {
-        write!(w, "time")?;
-        for c in &self.columns {
-            write!(w, ",{}", csv_field(c))?;
-        }
-        writeln!(w)?;
+        write_header(w, &self.columns)?;
         let mut buf = String::new();
         for i in 0..self.rows() {
             buf.clear();
@@ -88,6 +135,90 @@ impl Results {
         }
         Ok(())
     }
+}
+
+impl RowSink for Results {
+    fn begin(&mut self, columns: &[String]) -> std::io::Result<()> {
+        if self.columns.is_empty() {
+            self.columns = columns.to_vec();
+        }
+        Ok(())
+    }
+
+    fn write_row(&mut self, time: f64, values: &[Cell]) -> std::io::Result<()> {
+        self.data.push(time);
+        self.data.extend(values.iter().map(|c| c.as_f64()));
+        Ok(())
+    }
+}
+
+/// Writes rows as CSV as they come, through a buffer of fixed size: memory
+/// stays bounded whatever the run's length. Counts what it wrote, so a
+/// failed run can say how far its file goes.
+pub struct CsvSink<W: Write> {
+    out: std::io::BufWriter<W>,
+    line: String,
+    rows: u64,
+    last_time: Option<f64>,
+}
+
+impl<W: Write> CsvSink<W> {
+    /// Buffers up to 256 kB before writing to `out`.
+    pub fn new(out: W) -> CsvSink<W> {
+        CsvSink {
+            out: std::io::BufWriter::with_capacity(1 << 18, out),
+            line: String::with_capacity(256),
+            rows: 0,
+            last_time: None,
+        }
+    }
+
+    /// Rows written so far (handed to the writer; flushed by [`RowSink::finish`]).
+    pub fn rows(&self) -> u64 {
+        self.rows
+    }
+
+    /// The time of the last row written.
+    pub fn last_time(&self) -> Option<f64> {
+        self.last_time
+    }
+
+    /// Flushes and returns the writer.
+    pub fn into_inner(self) -> std::io::Result<W> {
+        self.out.into_inner().map_err(|e| e.into_error())
+    }
+}
+
+impl<W: Write> RowSink for CsvSink<W> {
+    fn begin(&mut self, columns: &[String]) -> std::io::Result<()> {
+        write_header(&mut self.out, columns)
+    }
+
+    fn write_row(&mut self, time: f64, values: &[Cell]) -> std::io::Result<()> {
+        self.line.clear();
+        push_number(&mut self.line, time);
+        for v in values {
+            self.line.push(',');
+            v.push_to(&mut self.line);
+        }
+        self.line.push('\n');
+        self.out.write_all(self.line.as_bytes())?;
+        self.rows += 1;
+        self.last_time = Some(time);
+        Ok(())
+    }
+
+    fn finish(&mut self) -> std::io::Result<()> {
+        self.out.flush()
+    }
+}
+
+fn write_header(w: &mut impl Write, columns: &[String]) -> std::io::Result<()> {
+    write!(w, "time")?;
+    for c in columns {
+        write!(w, ",{}", csv_field(c))?;
+    }
+    writeln!(w)
 }
 
 fn csv_field(s: &str) -> String {
@@ -118,10 +249,11 @@ mod tests {
     fn csv_round_trips_numbers() {
         let mut r = Results::new(vec!["a.x".into(), "b,y".into(), "c\rz".into()]);
         for v in [0.1 + 0.2, 1e-300, -3.0e20] {
-            r.push_time(1.0);
-            r.push_value(v);
-            r.push_value(f64::NAN);
-            r.push_value(0.0);
+            r.write_row(
+                1.0,
+                &[Cell::Real(v), Cell::Real(f64::NAN), Cell::Bool(true)],
+            )
+            .unwrap();
         }
         let mut out = Vec::new();
         r.write_to(&mut out).unwrap();
@@ -133,5 +265,27 @@ mod tests {
             .map(|l| l.split(',').nth(1).unwrap().parse().unwrap())
             .collect();
         assert_eq!(parsed, vec![0.1 + 0.2, 1e-300, -3.0e20]);
+    }
+
+    #[test]
+    fn the_csv_sink_writes_integers_exactly() {
+        let mut s = CsvSink::new(Vec::new());
+        s.begin(&["i".into(), "u".into(), "b".into()]).unwrap();
+        s.write_row(
+            0.5,
+            &[
+                Cell::Int(9_007_199_254_740_993),
+                Cell::UInt(u64::MAX),
+                Cell::Bool(false),
+            ],
+        )
+        .unwrap();
+        s.finish().unwrap();
+        assert_eq!((s.rows(), s.last_time()), (1, Some(0.5)));
+        let text = String::from_utf8(s.into_inner().unwrap()).unwrap();
+        assert_eq!(
+            text,
+            "time,i,u,b\n0.5,9007199254740993,18446744073709551615,0\n"
+        );
     }
 }

@@ -1,6 +1,7 @@
 //! The master allocates nothing per communication step: a run of 1000 steps
 //! makes exactly as many allocations as a run of 100 (set-up and
-//! initialization only), for Float64, Integer and Boolean connections.
+//! initialization only), for Float64, Integer and Boolean connections, with
+//! the rows kept in memory (reserved up front) or streamed as CSV.
 
 mod common;
 
@@ -15,10 +16,15 @@ fn allocations_of_run(sys: &SystemSpec, algorithm: cosim::Algorithm, steps: u64)
     o.step = 1e-3;
     o.stop_time = steps as f64 * 1e-3;
     o.algorithm = algorithm;
-    let master = Master::new(sys, o).unwrap();
+    let master = Master::new(sys, o.clone()).unwrap();
     let (summary, allocations) = alloc_count::count(|| master.run(&mut |_| {}).unwrap());
     assert_eq!(summary.steps, steps);
-    allocations as u64
+    // Streamed as CSV: the writer's buffer and row are allocated once.
+    let master = Master::new(sys, o).unwrap();
+    let mut sink = cosim::CsvSink::new(std::io::sink());
+    let (stats, streamed) = alloc_count::count(|| master.run_into(&mut sink, &mut |_| {}).unwrap());
+    assert_eq!((stats.steps, sink.rows()), (steps, steps + 1));
+    allocations as u64 * 1_000_000 + streamed as u64
 }
 
 #[test]

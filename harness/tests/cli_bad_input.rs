@@ -3,7 +3,8 @@
 #[path = "../../cosim/tests/common/mod.rs"]
 mod common;
 
-use std::process::{Command, Output};
+use std::process::{Command, Output, Stdio};
+use std::time::Duration;
 
 fn run_source(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_harness"))
@@ -21,6 +22,7 @@ fn refused(args: &[&str], needles: &[&str]) {
     for n in needles {
         assert!(err.contains(n), "{args:?}: {err}");
     }
+    assert!(o.stdout.is_empty(), "{args:?} wrote to stdout");
 }
 
 #[test]
@@ -43,4 +45,93 @@ fn a_run_of_more_than_2_pow_53_steps_is_refused_before_it_starts() {
             "more than 2^53 = 9007199254740992 steps",
         ],
     );
+}
+
+#[test]
+fn a_usage_error_leaves_an_existing_output_untouched() {
+    let dir = common::temp_dir("keep_output");
+    let out = dir.join("old.csv");
+    std::fs::write(&out, "time,y\n0,1\n").unwrap();
+    let o = run_source(&[
+        "--stop-time",
+        "1",
+        "--outputs",
+        "no_such_variable",
+        "--output",
+        out.to_str().unwrap(),
+    ]);
+    assert!(!o.status.success());
+    assert_eq!(std::fs::read_to_string(&out).unwrap(), "time,y\n0,1\n");
+    let o = run_source(&["--stop-time=-1", "--output", out.to_str().unwrap()]);
+    assert!(!o.status.success());
+    assert_eq!(std::fs::read_to_string(&out).unwrap(), "time,y\n0,1\n");
+    assert_eq!(
+        std::fs::read_dir(&dir).unwrap().count(),
+        1,
+        "no temporary file left"
+    );
+}
+
+#[test]
+fn an_unwritable_output_is_found_before_the_run() {
+    let o = run_source(&["--stop-time", "1e6", "--output", "/nonexistent-dir/out.csv"]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(!o.status.success());
+    assert!(err.contains("/nonexistent-dir/out.csv"), "{err}");
+    assert!(!err.contains("steps"), "the run started: {err}");
+}
+
+#[cfg(unix)]
+#[test]
+fn sigint_and_sigterm_keep_every_row_and_say_where_the_run_stopped() {
+    for (sig, name) in [(libc_sig::SIGINT, "SIGINT"), (libc_sig::SIGTERM, "SIGTERM")] {
+        let dir = common::temp_dir(&format!("signal_{name}"));
+        let out = dir.join("out.csv");
+        let child = Command::new(env!("CARGO_BIN_EXE_harness"))
+            .arg("run")
+            .arg(common::fmu("CSource2"))
+            .args(["--stop-time", "1e7", "--step", "1e-3", "--output"])
+            .arg(&out)
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap();
+        // Until rows reach the file (the writer's buffer is 256 kB).
+        let tmp = dir.join(format!(".out.csv.{}.partial", child.id()));
+        for _ in 0..200 {
+            if std::fs::metadata(&tmp).is_ok_and(|m| m.len() > 0) {
+                break;
+            }
+            std::thread::sleep(Duration::from_millis(25));
+        }
+        let status = Command::new("kill")
+            .args([format!("-{sig}"), child.id().to_string()])
+            .status()
+            .unwrap();
+        assert!(status.success());
+        let o = child.wait_with_output().unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(!o.status.success(), "{err}");
+        assert!(err.contains(&format!("stopped by {name} at t = ")), "{err}");
+        let csv = std::fs::read_to_string(&out).unwrap();
+        let rows = csv.lines().count() - 1;
+        assert!(rows > 1000, "{rows} rows");
+        assert!(
+            err.contains(&format!("the {rows} rows up to t = ")),
+            "{err}"
+        );
+        // Every row is whole and in order.
+        let times: Vec<f64> = csv
+            .lines()
+            .skip(1)
+            .map(|l| l.split(',').next().unwrap().parse().unwrap())
+            .collect();
+        assert!(times.windows(2).all(|w| w[1] > w[0]));
+        assert!(csv.ends_with('\n'));
+    }
+}
+
+#[cfg(unix)]
+mod libc_sig {
+    pub const SIGINT: i32 = 2;
+    pub const SIGTERM: i32 = 15;
 }

@@ -2,5 +2,7 @@
 //! (`harness info`, `harness run`).
 
 pub mod info;
+pub mod interrupt;
+pub mod output;
 pub mod progress;
 pub mod run;

@@ -1,13 +1,14 @@
 //! `run SYSTEM.ssp|FILE.fmu`: simulate, write the CSV, summarise on stderr.
 
-use std::io::Write;
 use std::path::PathBuf;
 use std::sync::Arc;
 
 use crate::input::InputTable;
-use crate::{Algorithm, CosimError, RunOptions, SystemSpec};
+use crate::{Algorithm, CosimError, CsvSink, Master, RunOptions, SystemSpec};
 use fmi_import::{InstanceOptions, LogLevel, StderrSink};
 
+use super::interrupt;
+use super::output::Output;
 use super::progress::Progress;
 
 #[derive(clap::Args)]
@@ -111,46 +112,48 @@ pub fn run(args: Args, prog: &str) -> Result<(), Box<dyn std::error::Error>> {
     };
 
     let (start, stop) = (opts.start_time, opts.stop_time);
+    // Before anything is instantiated: an unwritable path fails here, and
+    // an existing file is replaced only once the run has started.
+    let mut output = Output::prepare(args.output.as_deref())?;
+    interrupt::install();
+    opts.cancel = Some(&interrupt::REQUESTED);
+    let master = Master::new(&sys, opts)?;
     let mut progress = Progress::new(start, stop);
-    let outcome = crate::simulate(&sys, opts, &mut |f| progress.update(f));
+    let mut sink = CsvSink::new(output.writer());
+    let outcome = master.run_into(&mut sink, &mut |f| progress.update(f));
     progress.finish();
-    let (results, failure) = match outcome {
-        Ok(summary) => {
-            let rtf = summary.real_time_factor(start);
+    let (rows, last) = (sink.rows(), sink.last_time());
+    let flushed = sink.into_inner().map(drop);
+    let where_ = output
+        .target()
+        .map_or("stdout".to_string(), |p| p.display().to_string());
+    output.persist()?;
+    flushed?;
+    match outcome {
+        Ok(stats) => {
             eprintln!(
                 "{prog}: {} steps, {:.3} s simulated in {:.3} s wall time (real-time factor {:.1}), {} initialization passes",
-                summary.steps,
-                summary.end_time - start,
-                summary.wall.as_secs_f64(),
-                rtf,
-                summary.init_iterations
+                stats.steps,
+                stats.end_time - start,
+                stats.wall.as_secs_f64(),
+                stats.real_time_factor(start),
+                stats.init_iterations
             );
-            if let Some((who, at)) = &summary.terminated_by {
+            if let Some((who, at)) = &stats.terminated_by {
                 eprintln!("{prog}: component \"{who}\" ended the simulation at t = {at} s");
             }
-            (summary.results, None)
+            Ok(())
         }
-        Err(failure) => (failure.results, Some(failure.error)),
-    };
-    // A failed run still writes the rows it computed.
-    match &args.output {
-        Some(path) => results.write_csv(path)?,
-        None => {
-            let stdout = std::io::stdout();
-            let mut lock = std::io::BufWriter::new(stdout.lock());
-            results.write_to(&mut lock)?;
-            lock.flush()?;
+        Err(error) => {
+            let upto = last.map_or(String::new(), |t| format!(" up to t = {t} s"));
+            let why = match (&error, interrupt::received()) {
+                (CosimError::Interrupted { time }, Some(sig)) => {
+                    format!("stopped by {sig} at t = {time} s")
+                }
+                _ => "stopped by the error below".to_string(),
+            };
+            eprintln!("{prog}: the run {why}; the {rows} rows{upto} are in {where_}");
+            Err(Box::new(error))
         }
     }
-    if let Some(error) = failure {
-        if let (Some(path), true) = (&args.output, results.rows() > 0) {
-            eprintln!(
-                "{prog}: the {} rows computed before the failure are in {}",
-                results.rows(),
-                path.display()
-            );
-        }
-        return Err(Box::new(error));
-    }
-    Ok(())
 }
