@@ -134,6 +134,49 @@ pub fn parse(text: &str, shown: &Path, base: &Path, origin: &Path) -> Result<Ssd
     p.ssd(&root, origin)
 }
 
+/// Reads a standalone SSP parameter-value file (`.ssv`, an
+/// `<ssv:ParameterSet>`), each name prefixed with `prefix` (e.g. `robot.`).
+pub fn read_parameter_set(path: &Path, prefix: &str) -> Result<Vec<Parameter>> {
+    let text = std::fs::read_to_string(path).map_err(|e| CosimError::File {
+        path: path.to_path_buf(),
+        message: e.to_string(),
+    })?;
+    let root = xml::parse(&text).map_err(|source| CosimError::Xml {
+        file: path.to_path_buf(),
+        source,
+    })?;
+    let p = Parser {
+        file: path,
+        base: path.parent().unwrap_or(Path::new(".")),
+    };
+    let mut out = Vec::new();
+    p.parameter_set(&root, prefix, &mut out)?;
+    Ok(out)
+}
+
+/// The `--set` texts (`component.name=value`, bare `name=value` for an
+/// empty component) of an `.ssv` file's parameters, applied before any
+/// `--set` of the command line so those still override them.
+pub fn parameter_assignments(path: &Path, component: &str) -> Result<Vec<String>> {
+    let prefix = if component.is_empty() {
+        String::new()
+    } else {
+        format!("{component}.")
+    };
+    Ok(read_parameter_set(path, &prefix)?
+        .into_iter()
+        .map(|p| {
+            let v = match p.value {
+                ParameterValue::Real(v) => format!("{v:e}"),
+                ParameterValue::Integer(v) => v.to_string(),
+                ParameterValue::Boolean(v) => v.to_string(),
+                ParameterValue::String(v) => v,
+            };
+            format!("{}={v}", p.name)
+        })
+        .collect())
+}
+
 struct Parser<'a> {
     file: &'a Path,
     base: &'a Path,

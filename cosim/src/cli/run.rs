@@ -33,6 +33,12 @@ pub struct Args {
     /// Start or parameter value: comp.var=value (bare var for a single FMU). Repeatable.
     #[arg(long = "set", value_name = "COMP.VAR=VALUE")]
     pub sets: Vec<String>,
+    /// SSP parameter set (.ssv) for component --parameters-component, applied before the --set values.
+    #[arg(long, value_name = "FILE.ssv")]
+    pub parameters: Option<PathBuf>,
+    /// The component the --parameters file is for ("" for a single FMU).
+    #[arg(long, default_value = "robot")]
+    pub parameters_component: String,
     /// CSV with `time` and input columns, applied to unconnected inputs.
     #[arg(long)]
     pub input: Option<PathBuf>,
@@ -58,6 +64,11 @@ pub struct Args {
 
 pub fn run(args: Args, prog: &str) -> Result<(), Box<dyn std::error::Error>> {
     let mut sys = SystemSpec::open(&args.file)?;
+    if let Some(p) = &args.parameters {
+        for s in crate::ssp::parameter_assignments(p, &args.parameters_component)? {
+            sys.set_from_text(&s)?;
+        }
+    }
     for s in &args.sets {
         sys.set_from_text(s)?;
     }

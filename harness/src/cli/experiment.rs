@@ -20,6 +20,13 @@ pub struct Args {
     /// Parameter for both runs: comp.var=value (controller.*, robot.*, leg.*). Repeatable.
     #[arg(long = "set", value_name = "COMP.VAR=VALUE")]
     pub sets: Vec<String>,
+    /// SSP parameter set (.ssv, e.g. `harness identify`'s identified.ssv) for both runs, applied to
+    /// component --parameters-component before the --set values; the report names it.
+    #[arg(long, value_name = "FILE.ssv")]
+    pub parameters: Option<PathBuf>,
+    /// The component the --parameters file is for.
+    #[arg(long, default_value = "robot")]
+    pub parameters_component: String,
     /// auto: the SSP co-simulation (built with `cargo xtask dist` if missing), else the in-process loop;
     /// cosim: only the co-simulation; in-process: only the in-process loop.
     #[arg(long, default_value = "auto")]
@@ -87,6 +94,12 @@ pub fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
     if args.name != "knee-rotation" {
         return Err(format!("unknown experiment \"{}\" (only knee-rotation)", args.name).into());
     }
+    let mut args = args;
+    if let Some(p) = &args.parameters {
+        let mut sets = ::cosim::ssp::parameter_assignments(p, &args.parameters_component)?;
+        sets.append(&mut args.sets);
+        args.sets = sets;
+    }
     let variants = args
         .variants
         .iter()
@@ -151,7 +164,13 @@ pub fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
             runs.push(experiment::run_variant_in_process(&cfg, v)?);
         }
     }
-    let written = experiment::write_outputs(&runs, &engine, &args.sets, &args.out)?;
+    let written = experiment::write_outputs(
+        &runs,
+        &engine,
+        &args.sets,
+        args.parameters.as_deref(),
+        &args.out,
+    )?;
     for r in &runs {
         let rep = &r.report;
         let lost = match rep.lost_control_time {

@@ -30,6 +30,12 @@ pub struct Args {
     /// (`.partial`) are not run again.
     #[arg(long)]
     pub resume: bool,
+    /// SSP parameter set (.ssv) applied to every run (component --parameters-component) before the spec's `set`.
+    #[arg(long, value_name = "FILE.ssv")]
+    pub parameters: Option<PathBuf>,
+    /// The component the --parameters file is for.
+    #[arg(long, default_value = "robot")]
+    pub parameters_component: String,
 }
 
 #[derive(clap::Subcommand)]
@@ -214,7 +220,19 @@ fn run_sweep(args: Args) -> Result<(), Box<dyn std::error::Error>> {
     let path = args
         .spec
         .ok_or("give a sweep spec (SPEC.toml), or `merge`, `status` or `stage`")?;
-    let spec = SweepSpec::load(&path)?;
+    let mut spec = SweepSpec::load(&path)?;
+    if let Some(p) = &args.parameters {
+        let mut set: Vec<(String, String)> =
+            ::cosim::ssp::parameter_assignments(p, &args.parameters_component)?
+                .into_iter()
+                .filter_map(|a| {
+                    a.split_once('=')
+                        .map(|(k, v)| (k.to_string(), v.to_string()))
+                })
+                .collect();
+        set.append(&mut spec.set);
+        spec.set = set;
+    }
     let out = args
         .out
         .unwrap_or_else(|| PathBuf::from(format!("results/sweep-{}", spec.name)));

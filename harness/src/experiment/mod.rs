@@ -151,6 +151,7 @@ pub fn write_outputs(
     runs: &[VariantRun],
     engine: &Engine,
     sets: &[String],
+    parameters: Option<&Path>,
     out: &Path,
 ) -> Result<report::Written, ExperimentError> {
     std::fs::create_dir_all(out).map_err(|e| ReportError::Io {
@@ -176,12 +177,21 @@ pub fn write_outputs(
     };
     extra.insert("mode".into(), mode);
     extra.insert("sets".into(), Value::from(sets.to_vec()));
+    if let Some(p) = parameters {
+        extra.insert("parameters".into(), Value::from(p.display().to_string()));
+    }
     let mut walls = Map::new();
     for r in runs {
         walls.insert(r.variant.label().into(), json!({"wall_time_s": r.wall.as_secs_f64(), "failure": r.failure.as_ref().map(|(t, m)| json!({"time": t, "message": m}))}));
     }
     extra.insert("runs".into(), Value::Object(walls));
     let mut notes = notes;
+    if let Some(p) = parameters {
+        notes.push(format!(
+            "Parameter set: `{}` (its values are the first of the settings below).",
+            p.display()
+        ));
+    }
     if !sets.is_empty() {
         notes.push(format!("Settings: `{}`.", sets.join("`, `")));
     }
