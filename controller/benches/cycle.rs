@@ -7,7 +7,7 @@ use std::hint::black_box;
 use std::time::Instant;
 
 use controller::robot::{Joints, Pose};
-use controller::{Branch, Candidate, Controller, Inputs, Params};
+use controller::{AntiChatterMode, Branch, Candidate, Controller, EndEffector, Inputs, Params};
 
 fn summary(name: &str, mut ns: Vec<u64>) {
     ns.sort_unstable();
@@ -51,17 +51,48 @@ fn inputs(ctl: &Controller, x: [f64; 4], f_c: [f64; 4]) -> Inputs {
     }
 }
 
+/// Every wrench conditioning option on (filter, bias, end-effector weight,
+/// saturation limits, one deselected axis) and the hysteresis option.
+fn all_conditioning() -> Params {
+    let mut params = Params::default();
+    let t = &mut params.tunable;
+    t.wrench.cutoff_hz = [5.0, 5.0, 10.0, 10.0];
+    t.wrench.bias = [0.1, -0.2, 0.01, 0.02];
+    t.wrench.end_effector = EndEffector {
+        mass: 2.5,
+        com: [0.01, 0.0, 0.08],
+        sensor_origin: [0.0, 0.0, 0.05],
+        sensor_rpy: [0.0, 0.1, 0.3],
+    };
+    t.wrench.force_limit = 200.0;
+    t.wrench.moment_limit = 40.0;
+    t.selected_axes = [true, true, false, true];
+    t.anti_chatter.mode = AntiChatterMode::Hysteresis;
+    params
+}
+
 fn main() {
     let cycles = 50_000;
     if let Ok(load) = std::fs::read_to_string("/proc/loadavg") {
         println!("load average: {}", load.trim());
     }
+    for (label, params) in [
+        ("defaults", Params::default()),
+        ("all conditioning on", all_conditioning()),
+    ] {
+        println!("-- {label}");
+        avoiding_scenarios(&params, cycles);
+    }
+    idle_and_parts(cycles);
+}
 
+fn avoiding_scenarios(params: &Params, cycles: usize) {
+    let new = || Controller::new(params.clone()).unwrap();
     // Avoiding: X_c held at psi = -12 deg, where minOmega_c < Omega_lim, so
     // every cycle runs Algorithm 2 on all eight columns of M_av. A reset
     // every 25 cycles (not timed) keeps Δι, and so the distance between
     // q_d and X_c that FK must bridge, realistic.
-    let mut ctl = Controller::new(Params::default()).unwrap();
+    let mut ctl = new();
     let singular = [0.0, 0.75, 0.0, (-12.0f64).to_radians()];
     let inp = inputs(&ctl, singular, [0.5, -1.0, 0.1, 3.0]);
     let mut times = Vec::with_capacity(cycles);
@@ -98,7 +129,7 @@ fn main() {
     // candidate is one step v_d t_s from X_c, as on a robot whose servo
     // tracks. Restarted from psi = -12 deg every 10 cycles so that
     // minOmega_c stays below Omega_lim.
-    let mut ctl = Controller::new(Params::default()).unwrap();
+    let mut ctl = new();
     let robot = ctl.robot().clone();
     let mut inp = inputs(&ctl, singular, [0.5, -1.0, 0.1, 3.0]);
     let start = inp;
@@ -127,7 +158,7 @@ fn main() {
 
     // The same two scenarios, each cycle timed 20 times from the same state
     // and the fastest kept: the worst case of the computation itself.
-    let mut ctl = Controller::new(Params::default()).unwrap();
+    let mut ctl = new();
     let held = inputs(&ctl, singular, [0.5, -1.0, 0.1, 3.0]);
     let mut times = Vec::with_capacity(10_000);
     for n in 0..10_000 {
@@ -137,7 +168,7 @@ fn main() {
         times.push(intrinsic(&mut ctl, &held, 20));
     }
     summary("  same, best of 20 per cycle (held X_c)", times);
-    let mut ctl = Controller::new(Params::default()).unwrap();
+    let mut ctl = new();
     let mut inp = start;
     let mut times = Vec::with_capacity(10_000);
     let mut n = 0;
@@ -160,7 +191,10 @@ fn main() {
         inp.q_c = out.q_d;
     }
     summary("  same, best of 20 per cycle (tracking)", times);
+}
 
+fn idle_and_parts(cycles: usize) {
+    let singular = [0.0, 0.75, 0.0, (-12.0f64).to_radians()];
     // Idle: the neutral pose, no branch runs (IK, two Omega, gravity, PD).
     let mut ctl = Controller::new(Params::default()).unwrap();
     let inp = inputs(&ctl, Pose::NEUTRAL.to_array(), [0.5, -1.0, 0.1, 0.3]);

@@ -263,6 +263,17 @@ impl Admittance {
         next
     }
 
+    /// The state that stops integrating: `DeltaX` held where it is, its rate
+    /// zero (`X_a` continuous; the reference stops yielding at once).
+    #[inline]
+    pub fn held(&self) -> [[f64; 2]; 4] {
+        let mut next = self.state;
+        for axis in next.iter_mut() {
+            axis[1] = 0.0;
+        }
+        next
+    }
+
     /// Commits a state produced by [`Admittance::advanced`].
     #[inline]
     pub fn set_state(&mut self, state: [[f64; 2]; 4]) {

@@ -30,6 +30,7 @@
 
 use robot::{Ik, Joints, Matrix4, OmegaReport, Pose, Robot, DET_SINGULAR, M_PA};
 
+use crate::anti_chatter::AntiChatter;
 use crate::params::ExtPinGate;
 
 /// `M_av` (A.1) by columns: the eight unit modifications of the two rows of
@@ -264,6 +265,10 @@ pub struct AvoidanceInput<'a> {
     /// `v_d · t_s` (m).
     pub step: f64,
     pub gate: ExtPinGate,
+    /// The returning branch's extra condition (`AntiChatterMode::Off`: none).
+    pub anti_chatter: AntiChatter,
+    /// Cycles since the avoiding branch last moved Δι (saturating).
+    pub cycles_since_avoiding: u32,
 }
 
 /// One cycle of Algorithm 1.
@@ -307,7 +312,14 @@ pub fn algorithm1(robot: &Robot, input: &AvoidanceInput<'_>) -> AvoidanceStep {
                 d_iota[pair[1]] = d_iota[pair[1]].saturating_add(M_AV[k][1]);
             }
         }
-        Some((ik_c, _)) if input.min_omega_a > lim && d_iota != [0; 4] => {
+        Some((ik_c, _))
+            if d_iota != [0; 4]
+                && input.anti_chatter.allows_return(
+                    input.min_omega_a,
+                    lim,
+                    input.cycles_since_avoiding,
+                ) =>
+        {
             report.branch = Branch::Returning;
             // The pair with the largest sum |Δι|; the first such row of M_pa
             // on ties (strict >, as printed).

@@ -6,10 +6,18 @@
 //!    samples only (strictly proper model, exact ZOH);
 //! 3. IK and Omega of `X_a`, Omega of `X_c`;
 //! 4. Algorithm 1 (or the conventional `q_d = q_a`, `ext_pin = 1`);
-//! 5. `e_F = ext_pin · (F_r - deadzone(F_c))`, held over the coming sample;
+//! 5. the wrench conditioning ([`crate::wrench`]): low-pass, bias (tare),
+//!    end-effector weight at `X_c`, saturation check;
+//!    `e_F = ext_pin · (F_r - deadzone(F_cond))` on the selected axes (0 on
+//!    the others), held over the coming sample; while saturated the
+//!    admittance holds instead;
 //! 6. PD+G with gravity at `X_c`, volts with saturation;
 //! 7. if every output is finite, commit the new state; otherwise report an
 //!    error and hold the previous outputs.
+//!
+//! A cycle is a function of the committed state and the inputs only, so
+//! [`Controller::prime`] can show the outputs of the coming cycle (the
+//! FMU's values at initialization) without committing anything.
 
 use robot::{Ik, Joints, OmegaReport, Pose, Robot};
 use thiserror::Error;
@@ -18,6 +26,7 @@ use crate::admittance::{dead_zone, Admittance};
 use crate::avoidance::{algorithm1, AvoidanceInput, AvoidanceReport, Branch};
 use crate::inner_loop::{filter_coefficient, pd_g, volts, PdState};
 use crate::params::{ParamError, Params, Tunable};
+use crate::wrench::{Conditioner, ConditionerState};
 
 /// The signals the controller samples each cycle (SI units, angles in rad).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -34,7 +43,8 @@ pub struct Inputs {
     pub q_c: [f64; 4],
 }
 
-const INPUT_NAMES: [[&str; 4]; 5] = [
+/// The FMU names of the inputs, in the order of the fields of [`Inputs`].
+pub const INPUT_NAMES: [[&str; 4]; 5] = [
     ["x_r", "z_r", "theta_r", "psi_r"],
     ["Fx_r", "Fz_r", "My_r", "Mz_r"],
     ["Fx_c", "Fz_c", "My_c", "Mz_c"],
@@ -59,6 +69,11 @@ pub struct Status {
     pub gravity_fallback: bool,
     /// At least one drive command was clipped to `±u_max`.
     pub u_saturated: bool,
+    /// The conditioned wrench was beyond a saturation limit: the admittance
+    /// held (`DeltaX` kept, its rate zero) instead of integrating.
+    pub wrench_saturated: bool,
+    /// This cycle captured the tare offset.
+    pub tared: bool,
 }
 
 /// What one cycle produces; held until the next cycle.
@@ -68,6 +83,9 @@ pub struct Outputs {
     pub x_a: [f64; 4],
     /// `DeltaX`, the admittance model's output.
     pub delta_x: [f64; 4],
+    /// The measured wrench after conditioning (filter, bias, tare,
+    /// end-effector weight), before the dead zone.
+    pub f_conditioned: [f64; 4],
     /// IK of `X_a` (m).
     pub q_a: [f64; 4],
     /// The singularity-free joint reference `q_ind_d` (m).
@@ -93,7 +111,9 @@ pub struct Outputs {
     /// The avoidance's decision this cycle.
     pub avoidance: AvoidanceReport,
     pub status: Status,
-    /// Completed cycles since construction or reset.
+    /// The number of the cycle these outputs come from (1 for the first
+    /// after construction or reset; [`Controller::prime`] shows cycle 1
+    /// before it is committed).
     pub cycle: u64,
 }
 
@@ -106,23 +126,46 @@ pub enum StepError {
     NonFiniteOutput { name: &'static str },
 }
 
+/// Omega of the last valid `X_c`, held while `X_c` has no kinematics.
+#[derive(Clone, Copy, Debug, Default)]
+struct OmegaHold {
+    omega: [f64; 6],
+    min: f64,
+    pair: u8,
+}
+
 #[derive(Clone, Copy, Debug)]
 struct LoopState {
+    cycle: u64,
     d_iota: [i32; 4],
+    cycles_since_avoiding: u32,
     pd: PdState,
     last_tau_g: Option<[f64; 4]>,
     last_q_a: Option<[f64; 4]>,
+    last_omega_c: OmegaHold,
+    wrench: ConditionerState,
 }
 
 impl LoopState {
     const START: LoopState = LoopState {
+        cycle: 0,
         d_iota: [0; 4],
+        cycles_since_avoiding: u32::MAX,
         pd: PdState {
             prev_error: None,
             derivative: [0.0; 4],
         },
         last_tau_g: None,
         last_q_a: None,
+        last_omega_c: OmegaHold {
+            omega: [0.0; 6],
+            min: 0.0,
+            pair: 0,
+        },
+        wrench: ConditionerState {
+            filtered: None,
+            tare: [0.0; 4],
+        },
     };
 }
 
@@ -131,9 +174,11 @@ impl LoopState {
 pub struct Controller {
     params: Params,
     admittance: Admittance,
+    conditioner: Conditioner,
     filter_a: f64,
     state: LoopState,
     outputs: Outputs,
+    tare_pending: bool,
 }
 
 fn pose(a: &[f64; 4]) -> Pose {
@@ -147,6 +192,7 @@ impl Controller {
         params.validate()?;
         let admittance = Admittance::new(&params.tunable.admittance, params.t_s);
         let filter_a = filter_coefficient(params.t_s, params.tunable.derivative_filter_time);
+        let conditioner = Conditioner::new(&params.tunable.wrench, params.t_s);
         let outputs = Outputs {
             ext_pin: true,
             ..Outputs::default()
@@ -154,9 +200,11 @@ impl Controller {
         Ok(Controller {
             params,
             admittance,
+            conditioner,
             filter_a,
             state: LoopState::START,
             outputs,
+            tare_pending: false,
         })
     }
 
@@ -190,6 +238,7 @@ impl Controller {
                 .set_model(&tunable.admittance, self.params.t_s);
         }
         self.filter_a = filter_coefficient(self.params.t_s, tunable.derivative_filter_time);
+        self.conditioner = Conditioner::new(&tunable.wrench, self.params.t_s);
         if !tunable.avoidance {
             self.state.d_iota = [0; 4];
         }
@@ -197,18 +246,67 @@ impl Controller {
         Ok(())
     }
 
+    /// Changes one tunable parameter by its name (`Kp4`, `wrench_cutoff_Mz`,
+    /// `selected_axes`, ...; see [`Tunable::set_from_text`]) between steps.
+    /// A refused value (unknown or structural name, bad text, out of range)
+    /// changes nothing. Returns the value now in force, as text.
+    pub fn set_parameter(&mut self, name: &str, text: &str) -> Result<String, ParamError> {
+        if let Some(structural) = crate::names::structural(name) {
+            return Err(ParamError::Structural { name: structural });
+        }
+        let mut tunable = self.params.tunable;
+        tunable.set_from_text(name, text)?;
+        self.set_tunable(tunable)?;
+        Ok(self
+            .params
+            .tunable
+            .value_text(name)
+            .unwrap_or_else(|| text.to_string()))
+    }
+
+    /// Takes the tare at the next committed cycle: the offset that makes
+    /// that cycle's conditioned wrench zero is kept until the next tare or
+    /// a reset.
+    pub fn tare(&mut self) {
+        self.tare_pending = true;
+    }
+
     /// Back to the state after construction (parameters kept).
     pub fn reset(&mut self) {
         self.admittance.reset();
         self.state = LoopState::START;
+        self.tare_pending = false;
         self.outputs = Outputs {
             ext_pin: true,
             ..Outputs::default()
         };
     }
 
+    /// The outputs the next cycle would produce from `inputs`, made the
+    /// current outputs without committing anything: the state, and so the
+    /// next [`Controller::step`], is as before. Used at initialization so the
+    /// outputs are a real controller state (`X_a = X_r + DeltaX`, Omega of
+    /// `X_c`, `q_a = IK(X_a)`, PD+G) before the first cycle runs; stepping
+    /// with the same inputs then gives these outputs again.
+    pub fn prime(&mut self, inputs: &Inputs) -> Result<&Outputs, StepError> {
+        let (out, _, _) = self.cycle(inputs)?;
+        self.outputs = out;
+        Ok(&self.outputs)
+    }
+
     /// One control cycle. Allocates nothing and never panics.
     pub fn step(&mut self, inputs: &Inputs) -> Result<&Outputs, StepError> {
+        let (out, next, admittance) = self.cycle(inputs)?;
+        self.admittance.set_state(admittance);
+        self.state = next;
+        self.outputs = out;
+        self.tare_pending = false;
+        Ok(&self.outputs)
+    }
+
+    /// One cycle from the committed state: its outputs, the loop state and
+    /// the admittance state after it.
+    fn cycle(&self, inputs: &Inputs) -> Result<(Outputs, LoopState, [[f64; 2]; 4]), StepError> {
         let fields = [
             &inputs.x_r,
             &inputs.f_r,
@@ -229,9 +327,8 @@ impl Controller {
 
         let robot = &self.params.robot;
         let tun = &self.params.tunable;
-        let prev = &self.outputs;
         let mut out = Outputs {
-            cycle: prev.cycle + 1,
+            cycle: self.state.cycle + 1,
             ..Outputs::default()
         };
 
@@ -280,14 +377,23 @@ impl Controller {
             }
             None => {
                 out.status.x_c_invalid = true;
-                out.omega_c = prev.omega_c;
-                out.min_omega_c = prev.min_omega_c;
-                out.min_pair_c = prev.min_pair_c;
+                let held = &self.state.last_omega_c;
+                out.omega_c = held.omega;
+                out.min_omega_c = held.min;
+                out.min_pair_c = held.pair;
             }
         }
 
         // Second layer.
         let mut next = self.state;
+        next.cycle = out.cycle;
+        if omega_c.is_some() {
+            next.last_omega_c = OmegaHold {
+                omega: out.omega_c,
+                min: out.min_omega_c,
+                pair: out.min_pair_c,
+            };
+        }
         if ik_a.is_some() {
             next.last_q_a = Some(out.q_a);
         }
@@ -303,6 +409,8 @@ impl Controller {
                     omega_lim_deg: tun.omega_lim_deg,
                     step: tun.v_d * self.params.t_s,
                     gate: tun.ext_pin_gate,
+                    anti_chatter: tun.anti_chatter,
+                    cycles_since_avoiding: self.state.cycles_since_avoiding,
                 },
             );
             out.q_d = step.q_d.to_array();
@@ -316,14 +424,38 @@ impl Controller {
             out.avoidance.branch = Branch::Disabled;
         }
         next.d_iota = out.d_iota;
+        next.cycles_since_avoiding =
+            if out.avoidance.branch == Branch::Avoiding && out.avoidance.chosen.is_some() {
+                0
+            } else {
+                self.state.cycles_since_avoiding.saturating_add(1)
+            };
 
-        // e_F with this cycle's ext_pin, held over the coming sample.
+        // The conditioned wrench, and e_F with this cycle's ext_pin on the
+        // selected axes, held over the coming sample.
+        let cond = self.conditioner.condition(
+            &self.state.wrench,
+            &inputs.f_c,
+            inputs.x_c[2],
+            inputs.x_c[3],
+            self.tare_pending,
+        );
+        next.wrench = cond.next;
+        out.f_conditioned = cond.wrench;
+        out.status.wrench_saturated = cond.saturated;
+        out.status.tared = self.tare_pending;
         let gate = if out.ext_pin { 1.0 } else { 0.0 };
         let mut e_f = [0.0; 4];
         for i in 0..4 {
-            e_f[i] = gate * (inputs.f_r[i] - dead_zone(inputs.f_c[i], tun.dead_zone[i]));
+            if tun.selected_axes[i] {
+                e_f[i] = gate * (inputs.f_r[i] - dead_zone(cond.wrench[i], tun.dead_zone[i]));
+            }
         }
-        let adm_next = self.admittance.advanced(&e_f);
+        let adm_next = if cond.saturated {
+            self.admittance.held()
+        } else {
+            self.admittance.advanced(&e_f)
+        };
 
         // Gravity at the measured pose, with a continuous fallback.
         let tau_g = match robot.gravity_forces(&x_c) {
@@ -364,12 +496,13 @@ impl Controller {
         out.status.u_saturated = saturated;
 
         // Commit only a fully finite cycle.
-        let checks: [(&'static str, &[f64]); 6] = [
+        let checks: [(&'static str, &[f64]); 7] = [
             ("x_a", &out.x_a),
             ("q_a", &out.q_a),
             ("q_d", &out.q_d),
             ("tau", &out.tau),
             ("u", &out.u),
+            ("F_conditioned", &out.f_conditioned),
             ("DeltaX", adm_next.as_flattened()),
         ];
         for (name, values) in checks {
@@ -377,9 +510,6 @@ impl Controller {
                 return Err(StepError::NonFiniteOutput { name });
             }
         }
-        self.admittance.set_state(adm_next);
-        self.state = next;
-        self.outputs = out;
-        Ok(&self.outputs)
+        Ok((out, next, adm_next))
     }
 }

@@ -1,14 +1,20 @@
 //! The complemented admittance controller of the 3UPS+RPU knee
 //! rehabilitation robot (Pulloquinga et al., section 3 and Appendix A):
 //!
+//! - [`wrench`]: conditioning of the measured wrench (low-pass, bias and
+//!   tare, end-effector weight, saturation);
 //! - [`admittance`]: first layer, `DeltaX(s) = e_F / (k + c s + m s²)`,
 //!   exact zero-order-hold discretisation, and the F/T dead zone;
 //! - [`avoidance`]: second layer, the Type II singularity avoidance
 //!   (Algorithms 1 and 2, `M_av`), producing `q_d` and `ext_pin`;
+//! - [`anti_chatter`]: options (off by default) against the avoid/return
+//!   chatter of Algorithm 1;
 //! - [`inner_loop`]: PD+G on the actuator lengths and the drive voltage;
 //! - [`controller`]: [`Controller::step`], one allocation-free cycle;
 //! - [`metrics`](mod@metrics): MAE (16), MAPE (17), AVR (18) over the avoidance periods;
-//! - [`params`]: defaults (Table 1, Table A.1, the spec's gains), validation.
+//! - [`params`]: defaults (Table 1, Table A.1, the spec's gains), validation;
+//! - [`names`]: the parameters by their FMU names, set from text between
+//!   cycles.
 //!
 //! Geometry, kinematics, Omega and gravity come from the `robot` crate.
 //!
@@ -34,17 +40,22 @@
 #![allow(clippy::needless_range_loop)]
 
 pub mod admittance;
+pub mod anti_chatter;
 pub mod avoidance;
 pub mod controller;
 pub mod inner_loop;
 pub mod metrics;
+pub mod names;
 pub mod params;
+pub mod wrench;
 
 pub use admittance::{AdmittanceModel, AxisZoh};
+pub use anti_chatter::{AntiChatter, AntiChatterMode};
 pub use avoidance::{AvoidanceReport, Branch, Candidate, M_AV};
-pub use controller::{Controller, Inputs, Outputs, Status, StepError};
+pub use controller::{Controller, Inputs, Outputs, Status, StepError, INPUT_NAMES};
 pub use metrics::{
     avoidance_periods, metrics, Metrics, MetricsError, Period, PeriodMetrics, RunView,
 };
-pub use params::{ExtPinGate, ParamError, Params, Tunable};
+pub use params::{parse_selected_axes, ExtPinGate, ParamError, Params, Tunable};
 pub use robot;
+pub use wrench::{EndEffector, WrenchConditioning};

@@ -3,10 +3,12 @@
 //! parameters (fixed at construction) and tunable ones (changeable between
 //! steps).
 
-use robot::Robot;
+use robot::{Robot, POSE_AXES};
 use thiserror::Error;
 
 use crate::admittance::AdmittanceModel;
+use crate::anti_chatter::AntiChatter;
+use crate::wrench::WrenchConditioning;
 
 /// A parameter value the controller cannot run with. `name` is the FMU
 /// parameter name (`k_psi`, `Kp2`, `v_d`, ...).
@@ -29,6 +31,18 @@ pub enum ParamError {
     StaticAdmittance { axis: &'static str },
     #[error("joint limits of actuator {actuator}: q_min = {min} is not below q_max = {max}")]
     InvalidLimits { actuator: usize, min: f64, max: f64 },
+    #[error("unknown axis \"{name}\" in selected_axes (the axes are x, z, theta, psi)")]
+    UnknownAxis { name: String },
+    #[error("unknown parameter \"{name}\"")]
+    UnknownParameter { name: String },
+    #[error("parameter {name} is structural (fixed at construction); build a new controller to change it")]
+    Structural { name: &'static str },
+    #[error("parameter {name} = \"{text}\": expected {expected}")]
+    BadValue {
+        name: &'static str,
+        text: String,
+        expected: &'static str,
+    },
 }
 
 /// How `ext_pin` (the admittance gate) is decided.
@@ -87,6 +101,15 @@ pub struct Tunable {
     pub force_per_volt: [f64; 4],
     /// Drive command saturation (V), symmetric.
     pub u_max: f64,
+    /// Conditioning of the measured wrench (filter, bias, end-effector
+    /// weight, saturation); the default passes the reading through.
+    pub wrench: WrenchConditioning,
+    /// Axes `x, z, theta, psi` on which the admittance acts; a deselected
+    /// axis gets no force (`e_F = 0`), so at rest it holds `X_a = X_r`.
+    pub selected_axes: [bool; 4],
+    /// An option against the avoid/return chatter of Algorithm 1, off by
+    /// default (the published algorithm).
+    pub anti_chatter: AntiChatter,
 }
 
 impl Default for Tunable {
@@ -103,21 +126,24 @@ impl Default for Tunable {
             derivative_filter_time: DERIVATIVE_FILTER_TIME_DEFAULT,
             force_per_volt: FORCE_PER_VOLT_SPEC,
             u_max: U_MAX_SPEC,
+            wrench: WrenchConditioning::default(),
+            selected_axes: [true; 4],
+            anti_chatter: AntiChatter::OFF,
         }
     }
 }
 
-const DEAD_ZONE_NAMES: [&str; 4] = ["deadZone_Fx", "deadZone_Fz", "deadZone_My", "deadZone_Mz"];
-const KP_NAMES: [&str; 4] = ["Kp1", "Kp2", "Kp3", "Kp4"];
-const KD_NAMES: [&str; 4] = ["Kd1", "Kd2", "Kd3", "Kd4"];
-const NV_NAMES: [&str; 4] = [
+pub const DEAD_ZONE_NAMES: [&str; 4] = ["deadZone_Fx", "deadZone_Fz", "deadZone_My", "deadZone_Mz"];
+pub const KP_NAMES: [&str; 4] = ["Kp1", "Kp2", "Kp3", "Kp4"];
+pub const KD_NAMES: [&str; 4] = ["Kd1", "Kd2", "Kd3", "Kd4"];
+pub const NV_NAMES: [&str; 4] = [
     "forcePerVolt1",
     "forcePerVolt2",
     "forcePerVolt3",
     "forcePerVolt4",
 ];
 
-fn finite(name: &'static str, value: f64) -> Result<f64, ParamError> {
+pub(crate) fn finite(name: &'static str, value: f64) -> Result<f64, ParamError> {
     if value.is_finite() {
         Ok(value)
     } else {
@@ -125,7 +151,7 @@ fn finite(name: &'static str, value: f64) -> Result<f64, ParamError> {
     }
 }
 
-fn non_negative(name: &'static str, value: f64) -> Result<(), ParamError> {
+pub(crate) fn non_negative(name: &'static str, value: f64) -> Result<(), ParamError> {
     if finite(name, value)? < 0.0 {
         return Err(ParamError::Negative { name, value });
     }
@@ -161,6 +187,8 @@ impl Tunable {
         }
         non_negative("derivative_filter_time", self.derivative_filter_time)?;
         positive("u_max", self.u_max)?;
+        self.wrench.validate()?;
+        self.anti_chatter.validate()?;
         Ok(())
     }
 }
@@ -187,8 +215,8 @@ impl Default for Params {
     }
 }
 
-const Q_MIN_NAMES: [&str; 4] = ["q_min1", "q_min2", "q_min3", "q_min4"];
-const Q_MAX_NAMES: [&str; 4] = ["q_max1", "q_max2", "q_max3", "q_max4"];
+pub const Q_MIN_NAMES: [&str; 4] = ["q_min1", "q_min2", "q_min3", "q_min4"];
+pub const Q_MAX_NAMES: [&str; 4] = ["q_max1", "q_max2", "q_max3", "q_max4"];
 
 impl Params {
     /// Checks `t_s`, the joint limits the avoidance relies on, and every
@@ -210,5 +238,35 @@ impl Params {
         positive("spherical_max", limits.spherical_max)?;
         positive("universal_max", limits.universal_max)?;
         self.tunable.validate()
+    }
+}
+
+/// Parses a list of axis names (`"x, z, psi"`, separated by commas or
+/// spaces; `""` or `"none"` selects none) into the `selected_axes` mask.
+pub fn parse_selected_axes(text: &str) -> Result<[bool; 4], ParamError> {
+    let mut mask = [false; 4];
+    for word in text.split([',', ' ']).filter(|w| !w.is_empty()) {
+        if word == "none" {
+            continue;
+        }
+        match POSE_AXES.iter().position(|a| *a == word) {
+            Some(i) => mask[i] = true,
+            None => {
+                return Err(ParamError::UnknownAxis {
+                    name: word.to_string(),
+                })
+            }
+        }
+    }
+    Ok(mask)
+}
+
+/// The `selected_axes` mask as the text [`parse_selected_axes`] reads.
+pub fn format_selected_axes(mask: &[bool; 4]) -> String {
+    let names: Vec<&str> = (0..4).filter(|&i| mask[i]).map(|i| POSE_AXES[i]).collect();
+    if names.is_empty() {
+        "none".into()
+    } else {
+        names.join(",")
     }
 }

@@ -281,3 +281,67 @@ fn conventional_mode_never_changes_q_d() {
         "the conventional controller follows the patient into the singular region"
     );
 }
+
+/// Runs a push toward the singularity, then the reference back to neutral;
+/// returns every cycle's outputs.
+fn push_and_release(params: Params) -> Vec<Outputs> {
+    let mut lp = Loop::new(params, NEUTRAL);
+    let mut outs = Vec::new();
+    for _ in 0..1500 {
+        outs.push(lp.cycle(NEUTRAL, PUSH));
+    }
+    for _ in 0..3000 {
+        outs.push(lp.cycle(NEUTRAL, [0.0; 4]));
+    }
+    outs
+}
+
+#[test]
+fn hysteresis_returns_only_clear_of_the_band_and_still_returns_to_zero() {
+    let mut params = Params::default();
+    params.tunable.anti_chatter.mode = controller::AntiChatterMode::Hysteresis;
+    params.tunable.anti_chatter.band_deg = 0.5;
+    let lim = params.tunable.omega_lim_deg;
+    let outs = push_and_release(params);
+    let mut returning = 0;
+    for (n, o) in outs.iter().enumerate() {
+        if o.avoidance.branch == Branch::Returning {
+            returning += 1;
+            assert!(
+                o.min_omega_a > lim + 0.5,
+                "cycle {n}: returned inside the band"
+            );
+        }
+    }
+    assert!(outs.iter().any(|o| o.avoidance.branch == Branch::Avoiding));
+    assert!(returning > 0);
+    let last = outs.last().unwrap();
+    assert_eq!(last.d_iota, [0; 4], "Δι back to zero after the release");
+    assert_eq!(last.q_d, last.q_a);
+}
+
+#[test]
+fn dwell_returns_only_after_the_dwell_without_avoiding() {
+    let mut params = Params::default();
+    params.tunable.anti_chatter.mode = controller::AntiChatterMode::Dwell;
+    params.tunable.anti_chatter.dwell_cycles = 40;
+    let outs = push_and_release(params);
+    let mut last_avoid: Option<usize> = None;
+    for (n, o) in outs.iter().enumerate() {
+        match o.avoidance.branch {
+            Branch::Avoiding if o.avoidance.chosen.is_some() => last_avoid = Some(n),
+            Branch::Returning => {
+                if let Some(k) = last_avoid {
+                    assert!(
+                        n - k > 40,
+                        "cycle {n}: returned {} cycles after avoiding",
+                        n - k
+                    );
+                }
+            }
+            _ => {}
+        }
+    }
+    assert!(last_avoid.is_some());
+    assert_eq!(outs.last().unwrap().d_iota, [0; 4]);
+}

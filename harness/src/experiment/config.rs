@@ -185,7 +185,11 @@ impl ExperimentConfig {
                         {
                             self.f_r[i] = num()?;
                         } else {
-                            return Err(unknown());
+                            // Every other tunable parameter by its FMU name.
+                            t.set_from_text(var, value).map_err(|e| match e {
+                                controller::ParamError::UnknownParameter { .. } => unknown(),
+                                e => ExperimentError::Controller(e.to_string()),
+                            })?;
                         }
                     }
                 }
