@@ -70,6 +70,7 @@ pub fn tunable_from(values: &Values) -> Tunable {
         derivative_filter_time: values.real(t::DERIVATIVE_FILTER_TIME),
         force_per_volt: values.reals(t::NV_VRS),
         u_max: values.real(t::U_MAX),
+        ..Tunable::default()
     }
 }
 
