@@ -6,6 +6,7 @@
 use std::ffi::{c_int, c_void};
 
 use crate::boundary::{slice, slice_mut, with_instance, CValue};
+use crate::call_sequence::Call;
 use crate::error::FmiError;
 use crate::logging::Status;
 use crate::registry::Kind;
@@ -18,22 +19,23 @@ pub struct Api {
     /// Argument names used in error messages, as the standard's header names them.
     vr_arg: &'static str,
     values_arg: &'static str,
-    /// FMI 3.0 allows reading (start) values before initialization mode; FMI 2.0 does not.
-    get_before_init: bool,
+    /// The rule of the standard's get functions (FMI 3.0 also reads start
+    /// values before initialization mode).
+    get: Call,
 }
 
 pub const FMI2: Api = Api {
     kind: Kind::Fmi2Instance,
     vr_arg: "vr",
     values_arg: "value",
-    get_before_init: false,
+    get: Call::GetFmi2,
 };
 
 pub const FMI3: Api = Api {
     kind: Kind::Fmi3Instance,
     vr_arg: "valueReferences",
     values_arg: "values",
-    get_before_init: true,
+    get: Call::GetFmi3,
 };
 
 /// `fmi2Status` and `fmi3Status` are both C `int` enums with the same values.
@@ -88,7 +90,7 @@ pub unsafe fn get<M: Model, T: Scalar, C: CValue<T>>(
         with_instance::<M>(instance, api.kind, function, |inst| {
             let vrs = api.value_references(function, vr, nvr, n_values)?;
             let out = slice_mut(function, api.values_arg, values, n_values)?;
-            inst.get::<T, C>(function, api.get_before_init, vrs, out)?;
+            inst.get::<T, C>(function, api.get, vrs, out)?;
             Ok(Status::Ok)
         })
     })
@@ -137,7 +139,7 @@ pub unsafe fn get_absent<M: Model>(
         with_instance::<M>(instance, api.kind, function, |inst| {
             let vrs = api.value_references(function, vr, nvr, n_values)?;
             let _ = slice_mut(function, api.values_arg, values as *mut u8, n_values)?;
-            inst.check_get(function, api.get_before_init)?;
+            inst.check_get(function, api.get)?;
             inst.no_such_type(function, vrs, type_name)?;
             Ok(Status::Ok)
         })

@@ -13,8 +13,9 @@ use fmi_abi::fmi2::{
 use model_description::TableError;
 
 use crate::boundary::{guarded, with_instance};
+use crate::call_sequence::Call;
 use crate::error::FmiError;
-use crate::instance::{Instance, State};
+use crate::instance::Instance;
 use crate::lifecycle;
 use crate::logging::{early_error, Log, Sink, Status};
 use crate::registry::Kind;
@@ -209,18 +210,6 @@ fn status_kind_unsupported(function: &'static str) -> FmiError {
     }
 }
 
-/// Status queries are only meaningful after a step; with synchronous steps
-/// the standard answers unavailable kinds with fmi2Discard.
-fn check_status_state<M: Model>(
-    inst: &Instance<M>,
-    function: &'static str,
-) -> Result<(), FmiError> {
-    match inst.state {
-        State::StepMode | State::Terminated | State::Error => Ok(()),
-        s => Err(FmiError::WrongState { function, state: s }),
-    }
-}
-
 fn discard<M: Model>(inst: &Instance<M>, function: &'static str) -> Result<Status, FmiError> {
     inst.log
         .warning(&status_kind_unsupported(function).to_string());
@@ -244,7 +233,7 @@ unsafe fn status_query<M: Model, V>(
 ) -> fmi2Status {
     st(unsafe {
         with_instance::<M>(c, KIND, function, |inst| {
-            check_status_state(inst, function)?;
+            inst.require(function, Call::GetStatus)?;
             let Some((known_kind, answer)) = known else {
                 return discard(inst, function);
             };

@@ -5,6 +5,7 @@
 use model_description::{Causality, VarType, Variability, TIME_VALUE_REFERENCE};
 
 use crate::boundary::CValue;
+use crate::call_sequence::{allowed, Call};
 use crate::error::FmiError;
 use crate::logging::Log;
 use crate::table::{Entry, Table};
@@ -21,6 +22,17 @@ pub enum State {
     StepMode,
     Terminated,
     Error,
+}
+
+impl State {
+    /// Every state, in the order above.
+    pub const ALL: [State; 5] = [
+        State::Instantiated,
+        State::InitializationMode,
+        State::StepMode,
+        State::Terminated,
+        State::Error,
+    ];
 }
 
 /// What an `fmi*GetFMUState` captures: everything that changes after instantiation.
@@ -109,8 +121,10 @@ impl<M: Model> Instance<M> {
         }
     }
 
-    fn require(&self, function: &'static str, allowed: &[State]) -> Result<(), FmiError> {
-        if allowed.contains(&self.state) {
+    /// Whether `function`, which follows rule `call`, may be called in the
+    /// current state ([`crate::call_sequence`]).
+    pub(crate) fn require(&self, function: &'static str, call: Call) -> Result<(), FmiError> {
+        if allowed(call).contains(self.state) {
             Ok(())
         } else if self.state == State::Error {
             Err(FmiError::InErrorState { function })
@@ -130,7 +144,7 @@ impl<M: Model> Instance<M> {
         start_time: f64,
         stop_time: Option<f64>,
     ) -> Result<(), FmiError> {
-        self.require(function, &[State::Instantiated])?;
+        self.require(function, Call::SetupExperiment)?;
         if !start_time.is_finite() {
             return Err(FmiError::BadArgument {
                 function,
@@ -159,7 +173,7 @@ impl<M: Model> Instance<M> {
         &mut self,
         function: &'static str,
     ) -> Result<(), FmiError> {
-        self.require(function, &[State::Instantiated])?;
+        self.require(function, Call::EnterInitializationMode)?;
         self.values.set_time(self.start_time);
         self.state = State::InitializationMode;
         self.init_dirty = true;
@@ -185,7 +199,7 @@ impl<M: Model> Instance<M> {
         &mut self,
         function: &'static str,
     ) -> Result<(), FmiError> {
-        self.require(function, &[State::InitializationMode])?;
+        self.require(function, Call::ExitInitializationMode)?;
         self.build_model(function)?;
         self.tunables_dirty = false;
         self.state = State::StepMode;
@@ -198,7 +212,7 @@ impl<M: Model> Instance<M> {
         t: f64,
         h: f64,
     ) -> Result<(), FmiError> {
-        self.require(function, &[State::StepMode])?;
+        self.require(function, Call::DoStep)?;
         let time = self.values.time();
         if !t.is_finite() || (t - time).abs() > TIME_TOLERANCE * time.abs().max(1.0) {
             return Err(FmiError::TimeMismatch { function, t, time });
@@ -257,7 +271,7 @@ impl<M: Model> Instance<M> {
     }
 
     pub(crate) fn terminate(&mut self, function: &'static str) -> Result<(), FmiError> {
-        self.require(function, &[State::StepMode])?;
+        self.require(function, Call::Terminate)?;
         self.state = State::Terminated;
         Ok(())
     }
@@ -273,22 +287,10 @@ impl<M: Model> Instance<M> {
         self.state = State::Instantiated;
     }
 
-    /// States in which values may be read. FMI 2.0 does not allow reading
-    /// before initialization mode; FMI 3.0 does (start values).
-    pub(crate) fn check_get(
-        &mut self,
-        function: &'static str,
-        allow_instantiated: bool,
-    ) -> Result<(), FmiError> {
-        const READABLE: [State; 4] = [
-            State::InitializationMode,
-            State::StepMode,
-            State::Terminated,
-            State::Error,
-        ];
-        if !(READABLE.contains(&self.state)
-            || (allow_instantiated && self.state == State::Instantiated))
-        {
+    /// Values may be read (`call` is the standard's get rule); outputs
+    /// read in initialization mode are the initial values.
+    pub(crate) fn check_get(&mut self, function: &'static str, call: Call) -> Result<(), FmiError> {
+        if !allowed(call).contains(self.state) {
             return Err(FmiError::WrongState {
                 function,
                 state: self.state,
@@ -322,11 +324,11 @@ impl<M: Model> Instance<M> {
     pub(crate) fn get<T: Scalar, C: CValue<T>>(
         &mut self,
         function: &'static str,
-        allow_instantiated: bool,
+        call: Call,
         vrs: &[u32],
         out: &mut [C],
     ) -> Result<(), FmiError> {
-        self.check_get(function, allow_instantiated)?;
+        self.check_get(function, call)?;
         for &vr in vrs {
             self.lookup(function, vr, T::VAR_TYPE)?;
         }
@@ -413,14 +415,7 @@ impl<M: Model> Instance<M> {
     }
 
     pub(crate) fn require_settable_state(&self, function: &'static str) -> Result<(), FmiError> {
-        self.require(
-            function,
-            &[
-                State::Instantiated,
-                State::InitializationMode,
-                State::StepMode,
-            ],
-        )
+        self.require(function, Call::Set)
     }
 
     fn mark_set(&mut self, e: &Entry) {

@@ -11,6 +11,7 @@
 #[doc(hidden)]
 pub mod access;
 mod boundary;
+pub mod call_sequence;
 mod error;
 pub mod fmi2;
 pub mod fmi3;
