@@ -86,7 +86,7 @@ impl Results {
     }
 
     /// Reserves room for `rows` more rows (so recording does not reallocate),
-    /// up to [`RESERVE_LIMIT`] values.
+    /// up to `RESERVE_LIMIT` values.
     pub fn reserve(&mut self, rows: usize) {
         let values = rows.saturating_mul(self.width()).min(RESERVE_LIMIT);
         self.data.reserve(values);

@@ -20,7 +20,7 @@ pub enum Output {
 }
 
 /// A file being written under a temporary name; removed when dropped unless
-/// [`PendingFile::persist`]ed.
+/// `PendingFile::persist`ed.
 pub struct PendingFile {
     target: PathBuf,
     temp: PathBuf,
