@@ -153,12 +153,13 @@ fn knee(ssp: &Path, repeat: usize) -> Result<(), Box<dyn std::error::Error>> {
 
 fn chain_system(fmus: &Path) -> Result<SystemSpec, Box<dyn std::error::Error>> {
     let src = std::sync::Arc::new(Fmu::open(&fmus.join("CSource2.fmu"))?);
-    let ft = std::sync::Arc::new(Fmu::open(&fmus.join("CFeedthrough2.fmu"))?);
+    let ft: std::sync::Arc<dyn cosim::ComponentModel> =
+        std::sync::Arc::new(Fmu::open(&fmus.join("CFeedthrough2.fmu"))?);
     let mut sys = SystemSpec {
         origin: fmus.to_path_buf(),
         components: vec![ComponentSpec {
             name: "src".into(),
-            fmu: src,
+            model: src,
             parameters: vec![],
         }],
         connections: vec![],
@@ -171,7 +172,7 @@ fn chain_system(fmus: &Path) -> Result<SystemSpec, Box<dyn std::error::Error>> {
     for i in 1..=3 {
         sys.components.push(ComponentSpec {
             name: format!("ft{i}"),
-            fmu: ft.clone(),
+            model: ft.clone(),
             parameters: vec![],
         });
     }

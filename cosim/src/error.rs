@@ -29,13 +29,13 @@ pub enum CosimError {
     Fmu {
         component: String,
         file: PathBuf,
-        source: Box<fmi_import::Error>,
+        source: Box<crate::component::ComponentError>,
     },
     #[error("t = {time} s: component \"{component}\": {source}")]
     Step {
         component: String,
         time: f64,
-        source: Box<fmi_import::Error>,
+        source: Box<crate::component::ComponentError>,
     },
     #[error("t = {time} s: component \"{component}\": {message}")]
     StepRefused {

@@ -113,8 +113,8 @@ pub fn algebraic_loop(sys: &SystemSpec) -> Option<Vec<String>> {
             if same
                 && input_to_output
                 && sys.components[ci]
-                    .fmu
-                    .model_description
+                    .model
+                    .model_description()
                     .output_depends_on(vj, vi)
             {
                 edges.push((i, j));

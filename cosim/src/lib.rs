@@ -3,9 +3,12 @@
 //! their results as CSV, and the `info` and `run` command lines.
 //!
 //! Nothing here knows a particular model: systems come from SSP files (or a
-//! lone FMU) and every name is looked up in the components' model descriptions.
+//! lone FMU) and every name is looked up in the components' model
+//! descriptions. A component is a loaded FMU or a model linked into the
+//! program ([`component`]); the master runs both the same way.
 
 pub mod cli;
+pub mod component;
 pub mod error;
 pub mod graph;
 pub mod input;
@@ -14,6 +17,7 @@ pub mod results;
 pub mod ssp;
 pub mod system;
 
+pub use component::{Component, ComponentError, ComponentModel, InProcessModel};
 pub use error::{CosimError, Result};
 pub use master::{simulate, Algorithm, Master, RunFailure, RunOptions, RunStats, RunSummary};
 pub use results::{Cell, CsvSink, Results, RowSink};

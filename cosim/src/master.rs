@@ -9,7 +9,9 @@
 
 use std::time::{Duration, Instant};
 
-use fmi_import::{FmiVersion, Instance, InstanceOptions, StepEnd, Value, VarType};
+use fmi_import::{FmiVersion, InstanceOptions, StepEnd, Value, VarType};
+
+use crate::component::{Component, ComponentError};
 
 use crate::error::{CosimError, Result};
 use crate::graph;
@@ -222,8 +224,8 @@ impl<T: Copy> Lane<T> {
     fn publish(
         &mut self,
         signals: &mut [T],
-        get: impl FnOnce(&[u32], &mut [T]) -> fmi_import::Result<()>,
-    ) -> fmi_import::Result<()> {
+        get: impl FnOnce(&[u32], &mut [T]) -> std::result::Result<(), ComponentError>,
+    ) -> std::result::Result<(), ComponentError> {
         if self.vrs.is_empty() {
             return Ok(());
         }
@@ -240,8 +242,8 @@ impl<T: Copy> Lane<T> {
         &mut self,
         signals: &[T],
         convert: impl Fn(usize, T) -> T,
-        set: impl FnOnce(&[u32], &[T]) -> fmi_import::Result<()>,
-    ) -> fmi_import::Result<()> {
+        set: impl FnOnce(&[u32], &[T]) -> std::result::Result<(), ComponentError>,
+    ) -> std::result::Result<(), ComponentError> {
         if self.vrs.is_empty() {
             return Ok(());
         }
@@ -253,7 +255,7 @@ impl<T: Copy> Lane<T> {
 }
 
 /// Names the component and the time of a failed FMI call.
-fn step_err(component: &str, time: f64) -> impl Fn(fmi_import::Error) -> CosimError + '_ {
+fn step_err(component: &str, time: f64) -> impl Fn(ComponentError) -> CosimError + '_ {
     move |source| CosimError::Step {
         component: component.to_string(),
         time,
@@ -263,7 +265,7 @@ fn step_err(component: &str, time: f64) -> impl Fn(fmi_import::Error) -> CosimEr
 
 struct Comp {
     name: String,
-    inst: Instance,
+    inst: Box<dyn Component>,
     ratio: u64,
     next_tick: u64,
     out_real: Lane<f64>,
@@ -282,7 +284,7 @@ struct Comp {
 }
 
 impl Comp {
-    fn fmi_err(&self, time: f64) -> impl Fn(fmi_import::Error) -> CosimError + '_ {
+    fn fmi_err(&self, time: f64) -> impl Fn(ComponentError) -> CosimError + '_ {
         step_err(&self.name, time)
     }
 
@@ -438,7 +440,7 @@ impl Master {
         // A stop time off the step grid shortens every component's last step.
         let ragged_end = (span / opts.step - (base_ticks as f64)).abs() > 1e-9;
         for (ci, c) in sys.components.iter().enumerate() {
-            let cs = c.fmu.model_description.co_simulation.as_ref();
+            let cs = c.model.model_description().co_simulation.as_ref();
             let variable_ok = cs.is_some_and(|cs| cs.can_handle_variable_communication_step_size);
             let ragged = ragged_end || base_ticks % ratios[ci] != 0;
             if ragged && !variable_ok {
@@ -465,11 +467,11 @@ impl Master {
             let mut iopts = opts.instance.clone();
             iopts.early_return_allowed = opts.early_return;
             let inst = c
-                .fmu
+                .model
                 .instantiate(&c.name, &iopts)
                 .map_err(|source| CosimError::Fmu {
                     component: c.name.clone(),
-                    file: c.fmu.path.clone(),
+                    file: c.model.location().to_path_buf(),
                     source: Box::new(source),
                 })?;
             let mut comp = Comp {
@@ -515,7 +517,7 @@ impl Master {
                     return s;
                 }
                 let var = &sys.components[ci].variables()[vi];
-                let kind = kind_of(var.var_type, sys.components[ci].fmu.version());
+                let kind = kind_of(var.var_type, sys.components[ci].model.version());
                 let s = sig.alloc(kind);
                 let comp = &mut comps[ci];
                 match kind {
@@ -543,7 +545,7 @@ impl Master {
         for c in &sys.connections {
             let src = publish(c.from.0, c.from.1, &mut comps, &mut sig);
             let dvar = &sys.components[c.to.0].variables()[c.to.1];
-            let dkind = kind_of(dvar.var_type, sys.components[c.to.0].fmu.version());
+            let dkind = kind_of(dvar.var_type, sys.components[c.to.0].model.version());
             let comp = &mut comps[c.to.0];
             match (src.kind, dkind) {
                 (Kind::Real, Kind::Real) => {

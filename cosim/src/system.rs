@@ -6,21 +6,23 @@ use std::sync::Arc;
 
 use fmi_import::{Causality, Fmu, Value, VarType, Variable};
 
+use crate::component::{ComponentError, ComponentModel};
+
 use crate::error::{CosimError, Result};
 use crate::ssp::{self, ParameterValue};
 
-/// One component: a named instance of an FMU.
+/// One component: a named instance of an FMU or of an in-process model.
 #[derive(Debug)]
 pub struct ComponentSpec {
     pub name: String,
-    pub fmu: Arc<Fmu>,
+    pub model: Arc<dyn ComponentModel>,
     /// Values applied after instantiation (SSP parameter bindings, then `--set`).
     pub parameters: Vec<(usize, Value, String)>,
 }
 
 impl ComponentSpec {
     pub fn variables(&self) -> &[Variable] {
-        &self.fmu.model_description.variables
+        &self.model.model_description().variables
     }
 }
 
@@ -86,7 +88,7 @@ impl SystemSpec {
         let fmu = Fmu::open(path).map_err(|source| CosimError::Fmu {
             component: file_stem(path),
             file: path.to_path_buf(),
-            source: Box::new(source),
+            source: Box::new(ComponentError::from(source)),
         })?;
         let de = fmu
             .model_description
@@ -98,7 +100,7 @@ impl SystemSpec {
             origin: path.to_path_buf(),
             components: vec![ComponentSpec {
                 name,
-                fmu: Arc::new(fmu),
+                model: Arc::new(fmu),
                 parameters: Vec::new(),
             }],
             connections: Vec::new(),
@@ -110,17 +112,31 @@ impl SystemSpec {
         })
     }
 
+    /// The system of an SSD with each component's FMU opened from its `source`.
     pub fn from_ssd(ssd: &ssp::Ssd) -> Result<SystemSpec> {
-        let mut components = Vec::new();
-        for c in &ssd.components {
+        SystemSpec::from_ssd_with(ssd, &mut |c| {
             let fmu = Fmu::open(&c.source_path).map_err(|source| CosimError::Fmu {
                 component: c.name.clone(),
                 file: c.source_path.clone(),
-                source: Box::new(source),
+                source: Box::new(ComponentError::from(source)),
             })?;
+            Ok(Arc::new(fmu))
+        })
+    }
+
+    /// The system of an SSD with each component's model given by `resolve`
+    /// (an FMU, or a model linked into this program): the same connections,
+    /// parameter bindings, checks and steps whatever runs the components.
+    pub fn from_ssd_with(
+        ssd: &ssp::Ssd,
+        resolve: &mut dyn FnMut(&ssp::Component) -> Result<Arc<dyn ComponentModel>>,
+    ) -> Result<SystemSpec> {
+        let mut components = Vec::new();
+        for c in &ssd.components {
+            let model = resolve(c)?;
             let mut spec = ComponentSpec {
                 name: c.name.clone(),
-                fmu: Arc::new(fmu),
+                model,
                 parameters: Vec::new(),
             };
             check_connectors(&spec, c, &ssd.file)?;
@@ -139,8 +155,8 @@ impl SystemSpec {
         let step_size = components
             .iter()
             .filter_map(|c| {
-                c.fmu
-                    .model_description
+                c.model
+                    .model_description()
                     .default_experiment
                     .as_ref()
                     .and_then(|d| d.step_size)
@@ -195,7 +211,7 @@ impl SystemSpec {
                 variable: var.to_string(),
                 message: format!(
                     "no such variable in {} (connection at {}:{line})",
-                    self.components[ci].fmu.path.display(),
+                    self.components[ci].model.location().display(),
                     file.display()
                 ),
             })?;
@@ -310,7 +326,7 @@ impl SystemSpec {
             .ok_or_else(|| CosimError::Variable {
                 component: c.name.clone(),
                 variable: var.to_string(),
-                message: format!("no such variable in {}", c.fmu.path.display()),
+                message: format!("no such variable in {}", c.model.location().display()),
             })?;
         Ok((ci, vi))
     }
@@ -357,7 +373,12 @@ impl ComponentSpec {
             .variables()
             .iter()
             .position(|v| v.name == name)
-            .ok_or_else(|| err(format!("no such variable in {}", self.fmu.path.display())))?;
+            .ok_or_else(|| {
+                err(format!(
+                    "no such variable in {}",
+                    self.model.location().display()
+                ))
+            })?;
         let var = &self.variables()[vi];
         let settable = matches!(
             var.causality,
@@ -403,7 +424,7 @@ fn check_connectors(spec: &ComponentSpec, c: &ssp::Component, file: &Path) -> Re
                     "connector declared at {}:{} but {} has no such variable",
                     file.display(),
                     con.line,
-                    spec.fmu.path.display()
+                    spec.model.location().display()
                 ),
             })?;
         let kind_ok = match con.kind.as_str() {

@@ -1,5 +1,7 @@
-//! `dist/systems/knee_rotation.ssp`: the closed loop of the paper's
-//! knee-rotation experiment as an SSP 1.0 archive of the project's FMI 2 FMUs.
+//! The closed loop of the paper's knee-rotation experiment, wired once: as
+//! `dist/systems/knee_rotation.ssp`, an SSP 1.0 archive of the project's
+//! FMI 2 FMUs, and as the same system of the models those FMUs are built
+//! from, linked into the program ([`in_process_system`]).
 //!
 //! Components `controller` (AdmittanceController), `robot` (KneeRobot) and
 //! `leg` (PatientLeg), connected per the FMU interface spec: the robot's
@@ -13,9 +15,15 @@
 //! annotation), the plant and leg at the base step (the smallest default step).
 
 use std::path::{Path, PathBuf};
+use std::sync::{Arc, OnceLock};
 
+use admittance_controller::AdmittanceControllerFmu;
 use cosim::ssp::{ComponentDecl, Link, SystemDescription};
-use cosim::{CosimError, Result};
+use cosim::{ComponentModel, CosimError, InProcessModel, Result, SystemSpec};
+use fmi_import::ModelDescription;
+use fmu_export::Model;
+use knee_robot::KneeRobotFmu;
+use patient_leg::PatientLegFmu;
 
 pub const CONTROLLER_FMU: &str = "AdmittanceController";
 pub const ROBOT_FMU: &str = "KneeRobot";
@@ -95,6 +103,33 @@ pub fn ssd_text(controller_step: f64, force_per_volt: [f64; 4]) -> String {
     description(controller_step, force_per_volt).ssd_text()
 }
 
+/// The controller's sample time `t_s` and drive gains `forcePerVolt1..4`,
+/// the start values of its model description (`shown` names it in errors).
+fn loop_constants(controller: &ModelDescription, shown: &Path) -> Result<(f64, [f64; 4])> {
+    let start = |name: &str| {
+        controller
+            .variable(name)
+            .and_then(|v| v.start_f64())
+            .ok_or_else(|| CosimError::Variable {
+                component: "controller".into(),
+                variable: name.into(),
+                message: format!(
+                    "{} has no Real parameter {name} with a start value",
+                    shown.display()
+                ),
+            })
+    };
+    Ok((
+        start("t_s")?,
+        [
+            start("forcePerVolt1")?,
+            start("forcePerVolt2")?,
+            start("forcePerVolt3")?,
+            start("forcePerVolt4")?,
+        ],
+    ))
+}
+
 /// Writes `<dist>/systems/knee_rotation.ssp` from `<dist>/fmi2/*.fmu`, then
 /// loads it back through the SSP checks (every connection resolved and typed).
 pub fn write_knee_rotation_ssp(dist: &Path) -> Result<PathBuf> {
@@ -113,31 +148,72 @@ pub fn write_knee_rotation_ssp(dist: &Path) -> Result<PathBuf> {
     let controller = fmi_import::Fmu::open(&fmus[0]).map_err(|source| CosimError::Fmu {
         component: "controller".into(),
         file: fmus[0].clone(),
-        source: Box::new(source),
+        source: Box::new(source.into()),
     })?;
-    let start = |name: &str| {
-        controller
-            .model_description
-            .variable(name)
-            .and_then(|v| v.start_f64())
-            .ok_or_else(|| CosimError::Variable {
-                component: "controller".into(),
-                variable: name.into(),
-                message: format!(
-                    "{} has no Real parameter {name} with a start value",
-                    fmus[0].display()
-                ),
-            })
-    };
-    let t_s = start("t_s")?;
-    let force_per_volt = [
-        start("forcePerVolt1")?,
-        start("forcePerVolt2")?,
-        start("forcePerVolt3")?,
-        start("forcePerVolt4")?,
-    ];
+    let (t_s, force_per_volt) = loop_constants(&controller.model_description, &fmus[0])?;
     description(t_s, force_per_volt)
         .write_archive(&dist.join("systems").join("knee_rotation.ssp"), &fmus)
+}
+
+type Cached<M> = OnceLock<std::result::Result<Arc<InProcessModel<M>>, String>>;
+
+/// The in-process model of `M`, described once per process.
+fn cached<M: Model>(cell: &'static Cached<M>) -> Result<Arc<dyn ComponentModel>> {
+    let model = cell.get_or_init(|| {
+        InProcessModel::<M>::new()
+            .map(Arc::new)
+            .map_err(|e| e.to_string())
+    });
+    match model {
+        Ok(m) => Ok(m.clone()),
+        Err(message) => Err(CosimError::Component {
+            component: M::description().info.model_name.to_string(),
+            message: message.clone(),
+        }),
+    }
+}
+
+static CONTROLLER: Cached<AdmittanceControllerFmu> = OnceLock::new();
+static ROBOT: Cached<KneeRobotFmu> = OnceLock::new();
+static LEG: Cached<PatientLegFmu> = OnceLock::new();
+
+/// The model an FMU of the loop is made from, linked into this program.
+pub fn in_process_model(fmu_name: &str) -> Result<Arc<dyn ComponentModel>> {
+    match fmu_name {
+        CONTROLLER_FMU => cached(&CONTROLLER),
+        ROBOT_FMU => cached(&ROBOT),
+        LEG_FMU => cached(&LEG),
+        other => Err(CosimError::Component {
+            component: other.to_string(),
+            message: format!(
+                "not a model of the knee system ({CONTROLLER_FMU}, {ROBOT_FMU}, {LEG_FMU})"
+            ),
+        }),
+    }
+}
+
+/// The knee-rotation system with its three models in process: the SSD
+/// that [`write_knee_rotation_ssp`] writes, read back through the same
+/// parser and checks, each component resolved to the model its FMU is
+/// built from. Run through the master it gives the numbers of the FMUs.
+pub fn in_process_system() -> Result<SystemSpec> {
+    let controller = in_process_model(CONTROLLER_FMU)?;
+    let (t_s, force_per_volt) =
+        loop_constants(controller.model_description(), controller.location())?;
+    let origin = Path::new("in-process:knee_rotation.ssp");
+    let ssd = cosim::ssp::parse(
+        &description(t_s, force_per_volt).ssd_text(),
+        Path::new("in-process:knee_rotation.ssd"),
+        Path::new(""),
+        origin,
+    )?;
+    SystemSpec::from_ssd_with(&ssd, &mut |c| {
+        let stem = Path::new(&c.source)
+            .file_stem()
+            .and_then(|s| s.to_str())
+            .unwrap_or_default();
+        in_process_model(stem)
+    })
 }
 
 #[cfg(test)]

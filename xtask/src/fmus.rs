@@ -30,25 +30,25 @@ pub struct Fmu {
 pub const FMUS: &[Fmu] = &[
     Fmu {
         name: "AdmittanceController",
-        build: Build::Package {
+        build: Build::Example {
             package: "admittance_controller",
-            lib: "admittance_controller",
+            example: "admittance_controller_fmu",
         },
         description: tables::admittance_controller::description,
     },
     Fmu {
         name: "KneeRobot",
-        build: Build::Package {
+        build: Build::Example {
             package: "knee_robot",
-            lib: "knee_robot",
+            example: "knee_robot_fmu",
         },
         description: tables::knee_robot::description,
     },
     Fmu {
         name: "PatientLeg",
-        build: Build::Package {
+        build: Build::Example {
             package: "patient_leg",
-            lib: "patient_leg",
+            example: "patient_leg_fmu",
         },
         description: tables::patient_leg::description,
     },

@@ -4,7 +4,9 @@ use std::fmt::Write as _;
 use std::path::PathBuf;
 
 use crate::SystemSpec;
-use fmi_import::{FmiVersion, Fmu};
+use fmi_import::FmiVersion;
+
+use crate::component::ComponentModel;
 
 #[derive(clap::Args)]
 pub struct Args {
@@ -16,7 +18,7 @@ pub fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
     let sys = SystemSpec::open(&args.file)?;
     let mut out = String::new();
     if sys.single_fmu {
-        describe_fmu(&mut out, &sys.components[0].fmu);
+        describe(&mut out, sys.components[0].model.as_ref());
     } else {
         let _ = writeln!(out, "\nSystem {}\n", args.file.display());
         if let (Some(a), Some(b)) = (sys.start_time, sys.stop_time) {
@@ -34,8 +36,8 @@ pub fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
                 out,
                 "    {:<18} {} (FMI {}){step}",
                 c.name,
-                c.fmu.path.display(),
-                c.fmu.model_description.fmi_version_text
+                c.model.location().display(),
+                c.model.model_description().fmi_version_text
             );
         }
         let _ = writeln!(out, "\nConnections ({})\n", sys.connections.len());
@@ -54,7 +56,7 @@ pub fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
         }
         for c in &sys.components {
             let _ = writeln!(out, "\n== Component {} ==", c.name);
-            describe_fmu(&mut out, &c.fmu);
+            describe(&mut out, c.model.as_ref());
             if !c.parameters.is_empty() {
                 let _ = writeln!(out, "\n  Parameter values bound by the system\n");
                 for (vi, v, origin) in &c.parameters {
@@ -67,8 +69,8 @@ pub fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
     Ok(())
 }
 
-fn describe_fmu(out: &mut String, fmu: &Fmu) {
-    let md = &fmu.model_description;
+fn describe(out: &mut String, model: &dyn ComponentModel) {
+    let md = model.model_description();
     let cs = md.co_simulation.as_ref();
     let _ = writeln!(out, "\nModel Info\n");
     let rows = [
@@ -97,7 +99,9 @@ fn describe_fmu(out: &mut String, fmu: &Fmu) {
         ("Description", md.description.clone().unwrap_or_default()),
         (
             "Platform",
-            if fmu.binary_path().is_file() {
+            if model.fmu().is_none() {
+                "in process (linked into this program)".to_string()
+            } else if model.fmu().is_some_and(|f| f.binary_path().is_file()) {
                 fmi_import::platform_dir(md.fmi_version).to_string()
             } else {
                 format!(

@@ -8,7 +8,9 @@ use std::ffi::CString;
 use std::hint::black_box;
 use std::time::Instant;
 
-use admittance_controller::__fmi2_exports::*;
+// The FMU's exported functions, in this program.
+fmu_export::export_fmi!(admittance_controller::AdmittanceControllerFmu);
+use __fmi2_exports::*;
 use admittance_controller::AdmittanceControllerFmu;
 use controller::robot::{Pose, Robot};
 use controller::{Controller, Inputs, Params};

@@ -148,5 +148,3 @@ impl Model for AdmittanceControllerFmu {
         Some(self.clone())
     }
 }
-
-fmu_export::export_fmi!(AdmittanceControllerFmu);

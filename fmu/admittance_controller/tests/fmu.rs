@@ -4,7 +4,9 @@
 
 use std::ptr::null_mut;
 
-use admittance_controller::__fmi2_exports::*;
+// The FMU's exported functions, in this program.
+fmu_export::export_fmi!(admittance_controller::AdmittanceControllerFmu);
+use __fmi2_exports::*;
 use admittance_controller::{params_from, AdmittanceControllerFmu};
 use controller::Params;
 use fmu_export::{Model, Values};
@@ -12,7 +14,7 @@ use model_description::tables::admittance_controller as t;
 
 #[allow(dead_code)] // not every test uses every helper
 mod fmi2 {
-    pub use admittance_controller::__fmi2_exports::*;
+    pub use crate::__fmi2_exports::*;
     include!("../../export/tests/common/fmi2_instance.rs");
 }
 use fmi2::Fmu;

@@ -4,7 +4,9 @@
 use std::ffi::CString;
 use std::ptr::{null, null_mut};
 
-use admittance_controller::__fmi2_exports::*;
+// The FMU's exported functions, in this program.
+fmu_export::export_fmi!(admittance_controller::AdmittanceControllerFmu);
+use __fmi2_exports::*;
 use admittance_controller::AdmittanceControllerFmu;
 use controller::robot::{Pose, Robot};
 use fmu_export::fmi_abi::fmi2::fmi2CallbackFunctions;

@@ -139,8 +139,6 @@ impl Model for KneeRobotFmu {
     }
 }
 
-fmu_export::export_fmi!(KneeRobotFmu);
-
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -5,7 +5,9 @@
 use std::ptr::null_mut;
 
 use fmu_export::Model;
-use knee_robot::__fmi2_exports::*;
+// The FMU's exported functions, in this program.
+fmu_export::export_fmi!(knee_robot::KneeRobotFmu);
+use __fmi2_exports::*;
 use knee_robot::KneeRobotFmu;
 use model_description::tables::knee_robot as t;
 use plant::robot::{Joints, Vector4};
@@ -13,7 +15,7 @@ use plant::{KneeRobot, KneeRobotParams};
 
 #[allow(dead_code)] // not every test uses every helper
 mod fmi2 {
-    pub use knee_robot::__fmi2_exports::*;
+    pub use crate::__fmi2_exports::*;
     include!("../../export/tests/common/fmi2_instance.rs");
 }
 use fmi2::Fmu;

@@ -116,8 +116,6 @@ impl Model for PatientLegFmu {
     }
 }
 
-fmu_export::export_fmi!(PatientLegFmu);
-
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -1,14 +1,16 @@
 //! The PatientLeg FMU through its exported FMI 2.0 functions, in-process.
 
 use model_description::tables::patient_leg as t;
-use patient_leg::__fmi2_exports::*;
+// The FMU's exported functions, in this program.
+fmu_export::export_fmi!(patient_leg::PatientLegFmu);
+use __fmi2_exports::*;
 use patient_leg::PatientLegFmu;
 use plant::robot::Pose;
 use plant::{LegParams, PatientLeg};
 
 #[allow(dead_code)] // not every test uses every helper
 mod fmi2 {
-    pub use patient_leg::__fmi2_exports::*;
+    pub use crate::__fmi2_exports::*;
     include!("../../export/tests/common/fmi2_instance.rs");
 }
 use fmi2::Fmu;
