@@ -146,6 +146,9 @@ pub fn identified_drives(fits: &[ActuatorFit; 4]) -> Drives {
         if let Some(v) = f.reflected_mass_kg.value {
             d.drive[i].mass = v.max(0.0);
         }
+        if let Some(v) = f.breakaway_n.value {
+            d.drive[i].breakaway = v.max(0.0);
+        }
     }
     d
 }
@@ -288,6 +291,7 @@ pub fn identify(logs: &[DriveLog], opts: &Options) -> Result<Identification> {
     let mut no_coulomb = drives_identified;
     for d in no_coulomb.drive.iter_mut() {
         d.coulomb = 0.0;
+        d.breakaway = 0.0;
     }
     let mut replays = Vec::new();
     let mut not_replayed = Vec::new();

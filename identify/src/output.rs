@@ -20,6 +20,9 @@ pub fn damping_name(i: usize) -> String {
 pub fn mass_name(i: usize) -> String {
     format!("actuator_mass{}", i + 1)
 }
+pub fn breakaway_name(i: usize) -> String {
+    format!("actuator_breakaway{}", i + 1)
+}
 
 fn write(path: &Path, text: &str) -> Result<()> {
     std::fs::write(path, text).map_err(|source| IdentifyError::Write {
@@ -223,7 +226,7 @@ pub fn to_report(id: &Identification, figures: &[String]) -> String {
          plant crate's `KneeRobot` (the KneeRobot FMU's code: rigid body, drives, stick-slip friction), started at \
          the FK pose of the first logged lengths, the encoders quantised as the robot's; rms of simulated minus \
          logged actuator length over the longest segment. *identified*: the identified values where identified, \
-         the defaults elsewhere; *no Coulomb*: the same with Coulomb friction 0.\n"
+         the defaults elsewhere; *no Coulomb*: the same with Coulomb and breakaway friction 0.\n"
     );
     let _ = writeln!(
         r,

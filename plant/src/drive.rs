@@ -51,6 +51,19 @@ pub struct Drive {
     pub damping: f64,
     /// Coulomb friction force magnitude, N.
     pub coulomb: f64,
+    /// Breakaway (static) friction, N: the force a held actuator must
+    /// overcome to start, when above `coulomb` (stick-slip model only; at or
+    /// below it, the default 0 included, a held actuator starts at the
+    /// Coulomb force as before).
+    pub breakaway: f64,
+}
+
+impl Drive {
+    /// The friction bound of a held actuator (N).
+    #[inline]
+    pub fn static_friction(&self) -> f64 {
+        self.breakaway.max(self.coulomb)
+    }
 }
 
 /// The four drives and the shared friction and end-stop laws.
@@ -80,6 +93,7 @@ impl Drives {
             mass: 0.0,
             damping: 0.0,
             coulomb: 0.0,
+            breakaway: 0.0,
         }; 4];
         for (d, ni) in drive.iter_mut().zip(n) {
             d.mass = MOTOR_SHAFT_INERTIA * ni * ni;
@@ -104,6 +118,7 @@ impl Drives {
                 mass: 0.0,
                 damping: 0.0,
                 coulomb: 0.0,
+                breakaway: 0.0,
             }; 4],
             coulomb_velocity: 0.0,
             endstop_stiffness: 0.0,
@@ -119,6 +134,7 @@ impl Drives {
             check_nonneg(&format!("actuator_mass{}", i + 1), d.mass)?;
             check_nonneg(&format!("actuator_damping{}", i + 1), d.damping)?;
             check_nonneg(&format!("actuator_coulomb{}", i + 1), d.coulomb)?;
+            check_nonneg(&format!("actuator_breakaway{}", i + 1), d.breakaway)?;
             if !(self.q_min[i].is_finite()
                 && self.q_max[i].is_finite()
                 && self.q_min[i] < self.q_max[i])

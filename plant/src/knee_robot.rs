@@ -132,6 +132,9 @@ pub struct KneeRobot {
     /// `params.robot`'s dynamics constants, computed once.
     model: DynamicsModel,
     state: State,
+    /// Actuators held by static friction at the end of the last internal
+    /// step (their breakaway force applies to the next one).
+    held: [bool; 4],
     time: f64,
     load: Load,
     encoders: Encoders,
@@ -161,6 +164,8 @@ impl KneeRobot {
             ft: ForceTorque::new(&params.sensors),
             mocap,
             state,
+            // At rest at the start: every actuator held.
+            held: [true; 4],
             time: 0.0,
             load: Load::ZERO,
             model: params.robot.dynamics_model(),
@@ -226,6 +231,8 @@ impl KneeRobot {
     /// Overwrite the mechanical state (tests, and FMU state restore).
     pub fn set_state(&mut self, state: State) -> Result<(), PlantError> {
         self.state = state;
+        // A state at rest starts held (breakaway applies), a moving one sliding.
+        self.held = [state.xd == Pose::zeros(); 4];
         self.refresh_outputs()
     }
 
@@ -245,6 +252,7 @@ impl KneeRobot {
         let n = ((dt / self.params.integration_step) - 1e-9).ceil().max(1.0) as u64;
         let h = dt / n as f64;
         let saved_mocap = self.mocap.mark();
+        let saved_held = self.held;
         let t_start = self.time;
         let mut s = self.state;
         for k in 0..n {
@@ -264,12 +272,14 @@ impl KneeRobot {
                     Ok(next) => next,
                     Err(e) => {
                         self.mocap.restore(saved_mocap);
+                        self.held = saved_held;
                         return Err(self.motion_error(e, t0, &s.x));
                     }
                 }
             };
             if !(next.x.iter().chain(next.xd.iter()).all(|v| v.is_finite())) {
                 self.mocap.restore(saved_mocap);
+                self.held = saved_held;
                 return Err(PlantError::NonFiniteState { time: t1 });
             }
             self.mocap.expose(t0, &s.x, t1, &next.x);
@@ -283,6 +293,7 @@ impl KneeRobot {
             self.state = saved_state;
             self.time = t_start;
             self.mocap.restore(saved_mocap);
+            self.held = saved_held;
             return Err(e);
         }
         Ok(())
@@ -296,7 +307,8 @@ impl KneeRobot {
         if !motion::needs_friction_step(drives) {
             return Ok(n);
         }
-        let f = motion::friction_impulse_at(drives, &n, &s.x, &point, h);
+        let f = motion::friction_impulse_at(drives, &n, &s.x, &point, h, &self.held);
+        self.held = f.held;
         let all_held = f.all_stuck && drives.drive.iter().all(|d| d.coulomb > 0.0);
         if all_held && s.xd.amax() < AT_REST {
             // Static friction holds every actuator of a robot at rest: with

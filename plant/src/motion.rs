@@ -248,7 +248,7 @@ pub fn friction_impulse(
         return Ok(*s);
     }
     let (_, point) = rate_full(model, drives, s, &Load::ZERO)?;
-    Ok(friction_impulse_at(drives, s, &s.x, &point, h).state)
+    Ok(friction_impulse_at(drives, s, &s.x, &point, h, &[false; 4]).state)
 }
 
 /// Whether the stick-slip step has anything to do.
@@ -268,19 +268,31 @@ pub fn needs_friction_step(drives: &Drives) -> bool {
 /// friction takes is the work of the constant friction force `p/h` over
 /// the step's actuator displacement, `(p/h)·J̄ (x_end - x_start)` with J̄ the
 /// mean of J at the step's start and last stage (trapezoidal in q).
+///
+/// `held[i]`: actuator i ended the previous step held by static friction;
+/// its bound is then the breakaway force (`Drive::static_friction`), else
+/// the Coulomb force. `Friction::held` says the same of this step.
 pub fn friction_impulse_at(
     drives: &Drives,
     s: &State,
     x_start: &Pose,
     point: &Point,
     h: f64,
+    held: &[bool; 4],
 ) -> Friction {
-    let bound = Vector4::from_fn(|i, _| h * drives.drive[i].coulomb);
+    let bound = Vector4::from_fn(|i, _| {
+        let d = &drives.drive[i];
+        h * if held[i] {
+            d.static_friction()
+        } else {
+            d.coulomb
+        }
+    });
     let j = &point.jacobian;
     let y = point.chol.solve_matrix(&j.transpose()); // M_tot⁻¹ Jᵀ
     let w = j * y;
     let v_star = j * s.xd;
-    let (p, stuck) = box_qp(&w, &v_star, &bound);
+    let (p, stuck, held) = box_qp(&w, &v_star, &bound);
     let dxd = -(y * p);
     let dx = dxd * (0.5 * h);
     let x = s.x + dx;
@@ -294,6 +306,7 @@ pub fn friction_impulse_at(
             work_in: s.work_in,
         },
         all_stuck: stuck,
+        held,
     }
 }
 
@@ -303,6 +316,8 @@ pub struct Friction {
     pub state: State,
     /// Every actuator with friction ended the step held by static friction.
     pub all_stuck: bool,
+    /// Which actuators ended the step held (impulse strictly inside its bound).
+    pub held: [bool; 4],
 }
 
 #[derive(Clone, Copy, PartialEq)]
@@ -318,8 +333,8 @@ enum Bound {
 /// semidefinite, by a primal active-set iteration (exact for 4 unknowns;
 /// a handful of 4x4 solves). Singular free blocks (W at a Type II
 /// singularity) get a tiny diagonal regularisation. Also says whether every
-/// impulse with a bound > 0 ended strictly inside it (all stuck).
-fn box_qp(w: &Matrix4<f64>, r: &Vector4<f64>, b: &Vector4<f64>) -> (Vector4<f64>, bool) {
+/// impulse with a bound > 0 ended strictly inside it (all stuck), and which did.
+fn box_qp(w: &Matrix4<f64>, r: &Vector4<f64>, b: &Vector4<f64>) -> (Vector4<f64>, bool, [bool; 4]) {
     let mut set = [Bound::Free; 4];
     for i in 0..4 {
         if b[i] == 0.0 {
@@ -348,7 +363,7 @@ fn box_qp(w: &Matrix4<f64>, r: &Vector4<f64>, b: &Vector4<f64>) -> (Vector4<f64>
         }
         p = match lu_solve4(&a, &rhs) {
             Some(p) => p,
-            None => return (p.zip_map(b, |v, bi| v.clamp(-bi, bi)), false),
+            None => return (p.zip_map(b, |v, bi| v.clamp(-bi, bi)), false, [false; 4]),
         };
         // A free impulse beyond its bound: pin the worst one.
         let mut worst = None;
@@ -387,11 +402,12 @@ fn box_qp(w: &Matrix4<f64>, r: &Vector4<f64>, b: &Vector4<f64>) -> (Vector4<f64>
             Some(i) => set[i] = Bound::Free,
             None => {
                 let stuck = (0..4).all(|i| set[i] != Bound::Upper && set[i] != Bound::Lower);
-                return (p, stuck);
+                let held = std::array::from_fn(|i| set[i] == Bound::Free);
+                return (p, stuck, held);
             }
         }
     }
-    (p.zip_map(b, |v, bi| v.clamp(-bi, bi)), false)
+    (p.zip_map(b, |v, bi| v.clamp(-bi, bi)), false, [false; 4])
 }
 
 /// RK4's stability limit on the negative real axis (|R(z)| = 1 at z ≈ -2.785);
@@ -442,7 +458,7 @@ mod tests {
                 Vector4::new(0.2, 1.0, 0.0, 0.4),
             ), // mixed, one frictionless
         ] {
-            let (p, _) = box_qp(&w, &r, &b);
+            let (p, _, _) = box_qp(&w, &r, &b);
             kkt_holds(&w, &r, &b, &p);
         }
         // Singular W (rank 3, as at a Type II singularity).
@@ -453,7 +469,7 @@ mod tests {
         let w = s * s.transpose();
         let r = w * Vector4::new(0.3, -0.1, 0.2, 0.4);
         let b = Vector4::new(1.0, 1.0, 1.0, 1.0);
-        let (p, stuck) = box_qp(&w, &r, &b);
+        let (p, stuck, _) = box_qp(&w, &r, &b);
         assert!(stuck);
         let v = r - w * p;
         assert!(v.amax() < 1e-6, "{v}");

@@ -23,16 +23,18 @@ pub fn params_from(values: &Values) -> KneeRobotParams {
         q_max,
         ..Limits::PAPER
     };
-    let (m, b, c) = (
+    let (m, b, c, s) = (
         values.reals(t::MASS_VRS),
         values.reals(t::DAMPING_VRS),
         values.reals(t::COULOMB_VRS),
+        values.reals(t::BREAKAWAY_VRS),
     );
     let drives = Drives {
         drive: [0, 1, 2, 3].map(|i| Drive {
             mass: m[i],
             damping: b[i],
             coulomb: c[i],
+            breakaway: s[i],
         }),
         coulomb_velocity: values.real(t::COULOMB_VELOCITY),
         endstop_stiffness: values.real(t::ENDSTOP_STIFFNESS),

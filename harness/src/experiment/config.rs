@@ -214,12 +214,18 @@ impl ExperimentConfig {
                     _ => {
                         if let Some((p, i)) = indexed(
                             var,
-                            &["actuator_mass", "actuator_damping", "actuator_coulomb"],
+                            &[
+                                "actuator_mass",
+                                "actuator_damping",
+                                "actuator_breakaway",
+                                "actuator_coulomb",
+                            ],
                         ) {
                             let v = num()?;
                             match p {
                                 "actuator_mass" => d.drive[i].mass = v,
                                 "actuator_damping" => d.drive[i].damping = v,
+                                "actuator_breakaway" => d.drive[i].breakaway = v,
                                 _ => {
                                     d.drive[i].coulomb = v;
                                     self.base_coulomb[i] = v;

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="KneeRobot" guid="{f522aa23-e977-2b39-1154-da2462281438}" description="Simulated 3UPS+RPU knee rehabilitation robot: rigid-body dynamics in the pose coordinates with ball-screw drives (reflected mass, viscous and stick-slip Coulomb friction, end stops), fixed-step RK4, encoders, 120 Hz motion capture and F/T sensor" author="knee-rehab project" version="0.1.0" license="MIT OR Apache-2.0" generationTool="knee-rehab model_description 0.1.0" generationDateAndTime="2026-12-13T00:00:00Z" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="KneeRobot" guid="{616d11be-4dfe-9f7d-fc22-9f4f4666f97c}" description="Simulated 3UPS+RPU knee rehabilitation robot: rigid-body dynamics in the pose coordinates with ball-screw drives (reflected mass, viscous and stick-slip Coulomb friction, end stops), fixed-step RK4, encoders, 120 Hz motion capture and F/T sensor" author="knee-rehab project" version="0.1.0" license="MIT OR Apache-2.0" generationTool="knee-rehab model_description 0.1.0" generationDateAndTime="2026-12-13T00:00:00Z" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="KneeRobot" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="false" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1/s">
@@ -267,182 +267,198 @@
       <Real unit="N" min="0.0" start="174.30772142498205"/>
     </ScalarVariable>
     <!-- Index 55 -->
+    <ScalarVariable name="actuator_breakaway1" valueReference="262" description="Breakaway (static) friction of actuator 1: the force a held actuator needs to start, where above its Coulomb force (stick-slip only)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N" min="0.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- Index 56 -->
+    <ScalarVariable name="actuator_breakaway2" valueReference="263" description="Breakaway (static) friction of actuator 2" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N" min="0.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- Index 57 -->
+    <ScalarVariable name="actuator_breakaway3" valueReference="264" description="Breakaway (static) friction of actuator 3" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N" min="0.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- Index 58 -->
+    <ScalarVariable name="actuator_breakaway4" valueReference="265" description="Breakaway (static) friction of actuator 4" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N" min="0.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- Index 59 -->
     <ScalarVariable name="coulomb_velocity" valueReference="217" description="Coulomb model: 0 = stick-slip (exact friction impulse per step), &gt; 0 = smooth F tanh(q&apos;/v) with this velocity" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m/s" min="0.0" start="0.0"/>
     </ScalarVariable>
-    <!-- Index 56 -->
+    <!-- Index 60 -->
     <ScalarVariable name="endstop_stiffness" valueReference="218" description="Spring of the stroke end stops beyond q_min / q_max" causality="parameter" variability="fixed" initial="exact">
       <Real unit="N/m" min="0.0" start="2000000.0"/>
     </ScalarVariable>
-    <!-- Index 57 -->
+    <!-- Index 61 -->
     <ScalarVariable name="endstop_damping" valueReference="219" description="Damper of the end stops (acts while penetrating, never pulls)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="N.s/m" min="0.0" start="2000.0"/>
     </ScalarVariable>
-    <!-- Index 58 -->
+    <!-- Index 62 -->
     <ScalarVariable name="q_min1" valueReference="220" description="End stop: minimum length of actuator 1" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="0.0" start="0.6537"/>
     </ScalarVariable>
-    <!-- Index 59 -->
+    <!-- Index 63 -->
     <ScalarVariable name="q_min2" valueReference="221" description="End stop: minimum length of actuator 2" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="0.0" start="0.6474"/>
     </ScalarVariable>
-    <!-- Index 60 -->
+    <!-- Index 64 -->
     <ScalarVariable name="q_min3" valueReference="222" description="End stop: minimum length of actuator 3" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="0.0" start="0.6502"/>
     </ScalarVariable>
-    <!-- Index 61 -->
+    <!-- Index 65 -->
     <ScalarVariable name="q_min4" valueReference="223" description="End stop: minimum length of actuator 4" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="0.0" start="0.549"/>
     </ScalarVariable>
-    <!-- Index 62 -->
+    <!-- Index 66 -->
     <ScalarVariable name="q_max1" valueReference="224" description="End stop: maximum length of actuator 1" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="0.0" start="0.9337"/>
     </ScalarVariable>
-    <!-- Index 63 -->
+    <!-- Index 67 -->
     <ScalarVariable name="q_max2" valueReference="225" description="End stop: maximum length of actuator 2" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="0.0" start="0.9274"/>
     </ScalarVariable>
-    <!-- Index 64 -->
+    <!-- Index 68 -->
     <ScalarVariable name="q_max3" valueReference="226" description="End stop: maximum length of actuator 3" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="0.0" start="0.9302"/>
     </ScalarVariable>
-    <!-- Index 65 -->
+    <!-- Index 69 -->
     <ScalarVariable name="q_max4" valueReference="227" description="End stop: maximum length of actuator 4" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="0.0" start="0.8290000000000001"/>
     </ScalarVariable>
-    <!-- Index 66 -->
+    <!-- Index 70 -->
     <ScalarVariable name="integration_step" valueReference="228" description="Internal fixed RK4 step; a communication step is split into equal steps no longer than this" causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" min="1e-7" max="0.01" start="0.001"/>
     </ScalarVariable>
-    <!-- Index 67 -->
+    <!-- Index 71 -->
     <ScalarVariable name="noise_enabled" valueReference="229" description="Gaussian noise of motion capture and F/T sensor on (quantisation is separate)" causality="parameter" variability="fixed" initial="exact">
       <Boolean start="true"/>
     </ScalarVariable>
-    <!-- Index 68 -->
+    <!-- Index 72 -->
     <ScalarVariable name="noise_seed" valueReference="230" description="Seed of the sensor noise (runs with the same seed repeat exactly)" causality="parameter" variability="fixed" initial="exact">
       <Integer start="1"/>
     </ScalarVariable>
-    <!-- Index 69 -->
+    <!-- Index 73 -->
     <ScalarVariable name="encoder_quantization" valueReference="231" description="Round the encoder readings to whole counts" causality="parameter" variability="fixed" initial="exact">
       <Boolean start="true"/>
     </ScalarVariable>
-    <!-- Index 70 -->
+    <!-- Index 74 -->
     <ScalarVariable name="encoder_resolution1" valueReference="232" description="Encoder resolution of actuator 1 (m per count)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="1e-12" start="2e-5"/>
     </ScalarVariable>
-    <!-- Index 71 -->
+    <!-- Index 75 -->
     <ScalarVariable name="encoder_resolution2" valueReference="233" description="Encoder resolution of actuator 2" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="1e-12" start="2e-5"/>
     </ScalarVariable>
-    <!-- Index 72 -->
+    <!-- Index 76 -->
     <ScalarVariable name="encoder_resolution3" valueReference="234" description="Encoder resolution of actuator 3" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="1e-12" start="2e-5"/>
     </ScalarVariable>
-    <!-- Index 73 -->
+    <!-- Index 77 -->
     <ScalarVariable name="encoder_resolution4" valueReference="235" description="Encoder resolution of actuator 4" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="1e-12" start="2.325e-6"/>
     </ScalarVariable>
-    <!-- Index 74 -->
+    <!-- Index 78 -->
     <ScalarVariable name="mocap_rate" valueReference="236" description="Motion-capture frame rate" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1/s" min="0.001" start="120.0"/>
     </ScalarVariable>
-    <!-- Index 75 -->
+    <!-- Index 79 -->
     <ScalarVariable name="mocap_latency" valueReference="237" description="Motion capture: delay from a frame&apos;s exposure to its arrival" causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" min="0.0" start="0.0083"/>
     </ScalarVariable>
-    <!-- Index 76 -->
+    <!-- Index 80 -->
     <ScalarVariable name="mocap_noise_position" valueReference="238" description="Motion capture: standard deviation of x_c and z_c" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="0.0" start="0.0001"/>
     </ScalarVariable>
-    <!-- Index 77 -->
+    <!-- Index 81 -->
     <ScalarVariable name="mocap_noise_angle" valueReference="239" description="Motion capture: standard deviation of theta_c and psi_c" causality="parameter" variability="fixed" initial="exact">
       <Real unit="rad" displayUnit="deg" min="0.0" start="0.0008726646259971648"/>
     </ScalarVariable>
-    <!-- Index 78 -->
+    <!-- Index 82 -->
     <ScalarVariable name="ft_quantization" valueReference="240" description="Round the F/T readings to the sensor&apos;s resolution" causality="parameter" variability="fixed" initial="exact">
       <Boolean start="true"/>
     </ScalarVariable>
-    <!-- Index 79 -->
+    <!-- Index 83 -->
     <ScalarVariable name="ft_resolution_Fx" valueReference="241" description="F/T resolution of Fx" causality="parameter" variability="fixed" initial="exact">
       <Real unit="N" min="1e-12" start="0.065"/>
     </ScalarVariable>
-    <!-- Index 80 -->
+    <!-- Index 84 -->
     <ScalarVariable name="ft_resolution_Fz" valueReference="242" description="F/T resolution of Fz" causality="parameter" variability="fixed" initial="exact">
       <Real unit="N" min="1e-12" start="0.125"/>
     </ScalarVariable>
-    <!-- Index 81 -->
+    <!-- Index 85 -->
     <ScalarVariable name="ft_resolution_My" valueReference="243" description="F/T resolution of My" causality="parameter" variability="fixed" initial="exact">
       <Real unit="N.m" min="1e-12" start="0.004"/>
     </ScalarVariable>
-    <!-- Index 82 -->
+    <!-- Index 86 -->
     <ScalarVariable name="ft_resolution_Mz" valueReference="244" description="F/T resolution of Mz" causality="parameter" variability="fixed" initial="exact">
       <Real unit="N.m" min="1e-12" start="0.004"/>
     </ScalarVariable>
-    <!-- Index 83 -->
+    <!-- Index 87 -->
     <ScalarVariable name="ft_noise_Fx" valueReference="245" description="F/T noise standard deviation of Fx" causality="parameter" variability="fixed" initial="exact">
       <Real unit="N" min="0.0" start="0.065"/>
     </ScalarVariable>
-    <!-- Index 84 -->
+    <!-- Index 88 -->
     <ScalarVariable name="ft_noise_Fz" valueReference="246" description="F/T noise standard deviation of Fz" causality="parameter" variability="fixed" initial="exact">
       <Real unit="N" min="0.0" start="0.125"/>
     </ScalarVariable>
-    <!-- Index 85 -->
+    <!-- Index 89 -->
     <ScalarVariable name="ft_noise_My" valueReference="247" description="F/T noise standard deviation of My" causality="parameter" variability="fixed" initial="exact">
       <Real unit="N.m" min="0.0" start="0.004"/>
     </ScalarVariable>
-    <!-- Index 86 -->
+    <!-- Index 90 -->
     <ScalarVariable name="ft_noise_Mz" valueReference="248" description="F/T noise standard deviation of Mz" causality="parameter" variability="fixed" initial="exact">
       <Real unit="N.m" min="0.0" start="0.004"/>
     </ScalarVariable>
-    <!-- Index 87 -->
+    <!-- Index 91 -->
     <ScalarVariable name="ft_tare" valueReference="249" description="Bias the F/T sensor on the limb&apos;s wrench at the start of the first step (resting foot reads 0)" causality="parameter" variability="fixed" initial="exact">
       <Boolean start="true"/>
     </ScalarVariable>
-    <!-- Index 88 -->
+    <!-- Index 92 -->
     <ScalarVariable name="energy_outputs" valueReference="261" description="Compute E_kinetic and E_potential at every communication point (costs about one dynamics evaluation)" causality="parameter" variability="fixed" initial="exact">
       <Boolean start="false"/>
     </ScalarVariable>
-    <!-- Index 89 -->
+    <!-- Index 93 -->
     <ScalarVariable name="R1" valueReference="250" description="Geometry RParam: base radius of limb 1" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" start="0.3"/>
     </ScalarVariable>
-    <!-- Index 90 -->
+    <!-- Index 94 -->
     <ScalarVariable name="R2" valueReference="251" description="Geometry RParam: base radius of limb 2" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" start="0.3"/>
     </ScalarVariable>
-    <!-- Index 91 -->
+    <!-- Index 95 -->
     <ScalarVariable name="R3" valueReference="252" description="Geometry RParam: base radius of limb 3" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" start="0.3"/>
     </ScalarVariable>
-    <!-- Index 92 -->
+    <!-- Index 96 -->
     <ScalarVariable name="d_s" valueReference="253" description="Geometry RParam: offset d_s" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" start="0.0"/>
     </ScalarVariable>
-    <!-- Index 93 -->
+    <!-- Index 97 -->
     <ScalarVariable name="beta_FD" valueReference="254" description="Geometry RParam: base angle beta_FD" causality="parameter" variability="fixed" initial="exact">
       <Real unit="rad" displayUnit="deg" start="0.08726646259971647"/>
     </ScalarVariable>
-    <!-- Index 94 -->
+    <!-- Index 98 -->
     <ScalarVariable name="beta_FI" valueReference="255" description="Geometry RParam: base angle beta_FI" causality="parameter" variability="fixed" initial="exact">
       <Real unit="rad" displayUnit="deg" start="1.5707963267948966"/>
     </ScalarVariable>
-    <!-- Index 95 -->
+    <!-- Index 99 -->
     <ScalarVariable name="Rm1" valueReference="256" description="Geometry RParam: platform radius of limb 1" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" start="0.2"/>
     </ScalarVariable>
-    <!-- Index 96 -->
+    <!-- Index 100 -->
     <ScalarVariable name="Rm2" valueReference="257" description="Geometry RParam: platform radius of limb 2" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" start="0.2"/>
     </ScalarVariable>
-    <!-- Index 97 -->
+    <!-- Index 101 -->
     <ScalarVariable name="Rm3" valueReference="258" description="Geometry RParam: platform radius of limb 3" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" start="0.2"/>
     </ScalarVariable>
-    <!-- Index 98 -->
+    <!-- Index 102 -->
     <ScalarVariable name="beta_MD" valueReference="259" description="Geometry RParam: platform angle beta_MD" causality="parameter" variability="fixed" initial="exact">
       <Real unit="rad" displayUnit="deg" start="1.2217304763960306"/>
     </ScalarVariable>
-    <!-- Index 99 -->
+    <!-- Index 103 -->
     <ScalarVariable name="beta_MI" valueReference="260" description="Geometry RParam: platform angle beta_MI" causality="parameter" variability="fixed" initial="exact">
       <Real unit="rad" displayUnit="deg" start="0.5235987755982988"/>
     </ScalarVariable>

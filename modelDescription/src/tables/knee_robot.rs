@@ -102,6 +102,10 @@ fn coulomb(name: &'static str, desc: &'static str, i: usize) -> Variable {
     fixed_real(name, desc, defaults().drives.drive[i].coulomb, &NEWTON)
 }
 
+fn breakaway(name: &'static str, desc: &'static str, i: usize) -> Variable {
+    fixed_real(name, desc, defaults().drives.drive[i].breakaway, &NEWTON)
+}
+
 fn geometry_length(name: &'static str, desc: &'static str, value: f64) -> Variable {
     Variable::real(name, desc)
         .fixed()
@@ -209,6 +213,10 @@ crate::variable_table! {
     COULOMB2 = 214 => coulomb("actuator_coulomb2", "Coulomb friction force of actuator 2", 1);
     COULOMB3 = 215 => coulomb("actuator_coulomb3", "Coulomb friction force of actuator 3", 2);
     COULOMB4 = 216 => coulomb("actuator_coulomb4", "Coulomb friction force of actuator 4", 3);
+    BREAKAWAY1 = 262 => breakaway("actuator_breakaway1", "Breakaway (static) friction of actuator 1: the force a held actuator needs to start, where above its Coulomb force (stick-slip only)", 0);
+    BREAKAWAY2 = 263 => breakaway("actuator_breakaway2", "Breakaway (static) friction of actuator 2", 1);
+    BREAKAWAY3 = 264 => breakaway("actuator_breakaway3", "Breakaway (static) friction of actuator 3", 2);
+    BREAKAWAY4 = 265 => breakaway("actuator_breakaway4", "Breakaway (static) friction of actuator 4", 3);
     COULOMB_VELOCITY = 217 => fixed_real("coulomb_velocity", "Coulomb model: 0 = stick-slip (exact friction impulse per step), > 0 = smooth F tanh(q'/v) with this velocity", defaults().drives.coulomb_velocity, &METRE_PER_SECOND);
     ENDSTOP_STIFFNESS = 218 => fixed_real("endstop_stiffness", "Spring of the stroke end stops beyond q_min / q_max", defaults().drives.endstop_stiffness, &NEWTON_PER_METRE);
     ENDSTOP_DAMPING = 219 => fixed_real("endstop_damping", "Damper of the end stops (acts while penetrating, never pulls)", defaults().drives.endstop_damping, &NEWTON_SECOND_PER_METRE);
@@ -277,6 +285,7 @@ pub const START_VRS: [u32; 4] = [X_START, Z_START, THETA_START, PSI_START];
 pub const MASS_VRS: [u32; 4] = [MASS1, MASS2, MASS3, MASS4];
 pub const DAMPING_VRS: [u32; 4] = [DAMPING1, DAMPING2, DAMPING3, DAMPING4];
 pub const COULOMB_VRS: [u32; 4] = [COULOMB1, COULOMB2, COULOMB3, COULOMB4];
+pub const BREAKAWAY_VRS: [u32; 4] = [BREAKAWAY1, BREAKAWAY2, BREAKAWAY3, BREAKAWAY4];
 /// The geometry in the order of `RParam::from_array`.
 pub const GEOMETRY_VRS: [u32; 11] = [
     R1, R2, R3, D_S, BETA_FD, BETA_FI, RM1, RM2, RM3, BETA_MD, BETA_MI,
