@@ -12,6 +12,7 @@ use std::sync::{Mutex, OnceLock};
 use model_description::TableError;
 
 use crate::boundary::CValue;
+use crate::call_sequence::Call;
 use crate::error::FmiError;
 use crate::instance::Instance;
 use crate::logging::{Log, Sink};
@@ -109,19 +110,20 @@ impl<M: Model> InProcess<M> {
 
     pub fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> Result<(), FmiError> {
         counts("fmi2GetReal", vrs.len(), out.len())?;
-        self.inner.get::<f64, f64>("fmi2GetReal", false, vrs, out)
+        self.inner
+            .get::<f64, f64>("fmi2GetReal", Call::GetFmi2, vrs, out)
     }
 
     pub fn get_integer(&mut self, vrs: &[u32], out: &mut [i32]) -> Result<(), FmiError> {
         counts("fmi2GetInteger", vrs.len(), out.len())?;
         self.inner
-            .get::<i32, i32>("fmi2GetInteger", false, vrs, out)
+            .get::<i32, i32>("fmi2GetInteger", Call::GetFmi2, vrs, out)
     }
 
     pub fn get_boolean(&mut self, vrs: &[u32], out: &mut [bool]) -> Result<(), FmiError> {
         counts("fmi2GetBoolean", vrs.len(), out.len())?;
         self.inner
-            .get::<bool, bool>("fmi2GetBoolean", false, vrs, out)
+            .get::<bool, bool>("fmi2GetBoolean", Call::GetFmi2, vrs, out)
     }
 
     pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Result<(), FmiError> {
