@@ -1,7 +1,8 @@
-//! One variable table per FMU and the FMI 2.0 / FMI 3.0 modelDescription.xml writers.
+//! The variable-table builder and the FMI 2.0 / FMI 3.0 modelDescription.xml
+//! writers, generic over any FMU (no model of its own).
 //!
-//! A table ([`tables`]) is declared once, with its value-reference constants,
-//! by [`variable_table!`]. From it come the two modelDescription.xml files
+//! An FMU's table is declared once, in its own crate (`fmu/<name>/src/table.rs`),
+//! with its value-reference constants, by [`variable_table!`]. From it come the two modelDescription.xml files
 //! ([`FmuDescription::fmi2_xml`], [`FmuDescription::fmi3_xml`]), the
 //! documentation page ([`FmuDescription::html`]), the GUID /
 //! instantiationToken ([`FmuDescription::guid`]) and, in `fmu_export`, the
@@ -11,7 +12,6 @@ mod error;
 mod fingerprint;
 mod html;
 mod model_info;
-pub mod tables;
 pub mod units;
 mod validate;
 mod variable;

@@ -1,8 +1,51 @@
 //! The table rules, the GUID and the writers.
 
-use model_description::tables::sampled_lag;
 use model_description::units::{self, DEG_PER_RAD};
 use model_description::{TableError, Variable};
+
+/// A small table with the kinds of variable the writers handle: a Real
+/// input shown in degrees, a tunable and a fixed parameter, a held output.
+mod fixture {
+    use model_description::units::{RADIAN, SECOND};
+    use model_description::{
+        variable_table, Capabilities, DefaultExperiment, FmuDescription, ModelInfo, Variable,
+    };
+
+    variable_table! {
+        U = 1 => Variable::real("u", "Input angle").input().start_real(0.0)
+            .unit_displayed(&RADIAN, "deg");
+        TAU = 2 => Variable::real("tau", "Time constant").tunable().start_real(0.1)
+            .unit(&SECOND).min(1e-6);
+        N = 3 => Variable::integer("samples", "Samples per step").fixed().start_integer(1);
+        Y = 4 => Variable::real("y", "Output, held between steps").output().discrete()
+            .unit_displayed(&RADIAN, "deg");
+    }
+
+    pub fn description() -> FmuDescription {
+        FmuDescription {
+            info: ModelInfo {
+                model_name: "Fixture",
+                model_identifier: "Fixture",
+                description: "Writer test table",
+                author: "test",
+                version: "0.1.0",
+                license: "MIT OR Apache-2.0",
+                default_experiment: DefaultExperiment {
+                    start_time: 0.0,
+                    stop_time: 1.0,
+                    step_size: 0.01,
+                },
+                capabilities: Capabilities {
+                    can_handle_variable_communication_step_size: true,
+                    can_get_and_set_fmu_state: false,
+                    can_serialize_fmu_state: false,
+                },
+            },
+            variables: variables(),
+        }
+    }
+}
+use fixture as table;
 
 #[test]
 fn degree_factor_is_180_over_pi() {
@@ -13,8 +56,8 @@ fn degree_factor_is_180_over_pi() {
 
 #[test]
 fn guid_is_deterministic_and_follows_the_content() {
-    let a = sampled_lag::description();
-    assert_eq!(a.guid(), sampled_lag::description().guid());
+    let a = table::description();
+    assert_eq!(a.guid(), table::description().guid());
     let g = a.guid();
     assert_eq!(g.len(), 38);
     assert!(g.starts_with('{') && g.ends_with('}'));
@@ -29,7 +72,7 @@ fn guid_is_deterministic_and_follows_the_content() {
 
 #[test]
 fn the_writers_are_deterministic_and_carry_the_guid() {
-    let d = sampled_lag::description();
+    let d = table::description();
     let x2 = d.fmi2_xml().unwrap();
     let x3 = d.fmi3_xml().unwrap();
     assert_eq!(x2, d.fmi2_xml().unwrap());
@@ -42,8 +85,8 @@ fn the_writers_are_deterministic_and_carry_the_guid() {
     );
     assert!(x2.contains("<DisplayUnit name=\"deg\" factor=\"57.29577951308232\"/>"));
     // Outputs have no start; FMI 2.0 indices of outputs in ModelStructure.
-    assert!(x2.contains("<Unknown index=\"8\" dependencies=\"\"/>"));
-    assert!(x3.contains("<Output valueReference=\"8\" dependencies=\"\"/>"));
+    assert!(x2.contains("<Unknown index=\"4\" dependencies=\"\"/>"));
+    assert!(x3.contains("<Output valueReference=\"4\" dependencies=\"\"/>"));
     let html = d.html();
     for v in &d.variables {
         assert!(
@@ -55,7 +98,7 @@ fn the_writers_are_deterministic_and_carry_the_guid() {
 }
 
 fn with(v: Variable) -> model_description::FmuDescription {
-    let mut d = sampled_lag::description();
+    let mut d = table::description();
     d.variables.push(v);
     d
 }
@@ -128,12 +171,12 @@ fn table_mistakes_are_named() {
     let dep = with(
         Variable::real("w", "w")
             .output()
-            .depends_on(&[sampled_lag::TAU])
+            .depends_on(&[table::TAU])
             .with_vr(50),
     );
     assert!(matches!(
         dep.validate(),
-        Err(TableError::DependencyNotInput { vr: 3, .. })
+        Err(TableError::DependencyNotInput { vr: 2, .. })
     ));
     let unit_int = with(
         Variable::integer("n", "n")

@@ -1,63 +1,67 @@
-//! THE list of the project's FMUs. Adding an FMU is one line here (plus its
-//! table module in `model_description::tables` and its cdylib crate).
+//! THE list of the project's FMUs: one line per FMU folder. Everything else
+//! about an FMU (its name = modelIdentifier = `.fmu` file name, its variables)
+//! comes from the table in that folder; the folder holds the committed
+//! `FMI2.xml` / `FMI3.xml` the table generates. A test checks that every
+//! folder with an `FMI2.xml` is listed here and every entry has one.
 
-use model_description::tables;
 use model_description::FmuDescription;
 
-/// How the FMU's shared library is built.
+/// How the FMU's shared library is built: a cdylib example of a package,
+/// `examples/lib<example>.so` (the package itself is a plain library, so
+/// several models link into one program).
 #[derive(Debug, Clone, Copy)]
-pub enum Build {
-    /// A workspace package with `crate-type = ["cdylib", ...]`: `lib<crate>.so`.
-    Package {
-        package: &'static str,
-        lib: &'static str,
-    },
-    /// A cdylib example of a package: `examples/lib<example>.so`.
-    Example {
-        package: &'static str,
-        example: &'static str,
-    },
+pub struct Build {
+    pub package: &'static str,
+    pub example: &'static str,
 }
 
 #[derive(Debug, Clone, Copy)]
 pub struct Fmu {
-    /// Model name = modelIdentifier = the `.fmu` file name.
-    pub name: &'static str,
+    /// The FMU's folder, relative to the workspace root.
+    pub folder: &'static str,
     pub build: Build,
     pub description: fn() -> FmuDescription,
 }
 
+impl Fmu {
+    /// Model name = modelIdentifier = the `.fmu` file name, from the table.
+    pub fn name(&self) -> &'static str {
+        (self.description)().info.model_identifier
+    }
+}
+
 pub const FMUS: &[Fmu] = &[
     Fmu {
-        name: "AdmittanceController",
-        build: Build::Example {
+        folder: "fmu/admittance_controller",
+        build: Build {
             package: "admittance_controller",
             example: "admittance_controller_fmu",
         },
-        description: tables::admittance_controller::description,
+        description: admittance_controller_table::description,
     },
     Fmu {
-        name: "KneeRobot",
-        build: Build::Example {
+        folder: "fmu/knee_robot",
+        build: Build {
             package: "knee_robot",
             example: "knee_robot_fmu",
         },
-        description: tables::knee_robot::description,
+        description: knee_robot_table::description,
     },
     Fmu {
-        name: "PatientLeg",
-        build: Build::Example {
+        folder: "fmu/patient_leg",
+        build: Build {
             package: "patient_leg",
             example: "patient_leg_fmu",
         },
-        description: tables::patient_leg::description,
+        description: patient_leg_table::description,
     },
+    // The export layer's own test model.
     Fmu {
-        name: "SampledLag",
-        build: Build::Example {
+        folder: "fmu/export/examples/sampled_lag",
+        build: Build {
             package: "fmu_export",
             example: "sampled_lag",
         },
-        description: tables::sampled_lag::description,
+        description: fmu_export::sampled_lag::table::description,
     },
 ];

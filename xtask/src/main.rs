@@ -1,7 +1,7 @@
 //! `cargo xtask dist | gen-md | check-md`.
 //!
-//! - `gen-md` writes `modelDescription/<NAME>/fmi2|fmi3/modelDescription.xml`
-//!   from the variable tables.
+//! - `gen-md` writes each FMU folder's `FMI2.xml` and `FMI3.xml` (the
+//!   modelDescription.xml of either standard) from its variable table.
 //! - `check-md` fails if a committed file differs from the generated one.
 //! - `dist` checks the committed files, builds every FMU's cdylib in release
 //!   mode, checks its exported FMI symbols, and writes
@@ -28,7 +28,7 @@ pub enum TaskError {
         fmu: &'static str,
         source: model_description::WriteError,
     },
-    #[error("{fmu}: the table's model name is {found:?}, the FMU list says {fmu:?}")]
+    #[error("{fmu}: the table's modelName {found:?} differs from its modelIdentifier")]
     NameMismatch {
         fmu: &'static str,
         found: &'static str,
@@ -87,14 +87,14 @@ pub fn workspace_root() -> PathBuf {
 /// The two generated modelDescription.xml texts of an FMU.
 pub fn generated(fmu: &Fmu) -> Result<[(&'static str, String); 2], TaskError> {
     let d = (fmu.description)();
-    if d.info.model_name != fmu.name || d.info.model_identifier != fmu.name {
+    if d.info.model_name != d.info.model_identifier {
         return Err(TaskError::NameMismatch {
-            fmu: fmu.name,
+            fmu: d.info.model_identifier,
             found: d.info.model_name,
         });
     }
     let wrap = |source| TaskError::Description {
-        fmu: fmu.name,
+        fmu: fmu.name(),
         source,
     };
     Ok([
@@ -103,17 +103,16 @@ pub fn generated(fmu: &Fmu) -> Result<[(&'static str, String); 2], TaskError> {
     ])
 }
 
-pub fn committed_path(root: &Path, fmu: &str, standard: &str) -> PathBuf {
-    root.join("modelDescription")
-        .join(fmu)
-        .join(standard)
-        .join("modelDescription.xml")
+/// `<folder>/FMI2.xml` or `<folder>/FMI3.xml`.
+pub fn committed_path(root: &Path, fmu: &Fmu, standard: &str) -> PathBuf {
+    root.join(fmu.folder)
+        .join(format!("{}.xml", standard.to_uppercase()))
 }
 
 fn gen_md(root: &Path) -> Result<(), TaskError> {
     for fmu in FMUS {
         for (standard, xml) in generated(fmu)? {
-            let path = committed_path(root, fmu.name, standard);
+            let path = committed_path(root, fmu, standard);
             let dir = path.parent().expect("has a parent");
             std::fs::create_dir_all(dir).map_err(io_err(dir))?;
             std::fs::write(&path, xml).map_err(io_err(&path))?;
@@ -127,7 +126,7 @@ pub fn check_md(root: &Path) -> Result<(), TaskError> {
     let mut stale = Vec::new();
     for fmu in FMUS {
         for (standard, xml) in generated(fmu)? {
-            let path = committed_path(root, fmu.name, standard);
+            let path = committed_path(root, fmu, standard);
             match std::fs::read_to_string(&path) {
                 Ok(text) if text == xml => {}
                 Ok(_) => stale.push(format!("  {} differs from the table", path.display())),
@@ -150,11 +149,10 @@ fn target_dir(root: &Path) -> PathBuf {
 
 /// The built library of an FMU.
 fn library_path(root: &Path, fmu: &Fmu) -> PathBuf {
-    let release = target_dir(root).join("release");
-    match fmu.build {
-        Build::Package { lib, .. } => release.join(format!("lib{lib}.so")),
-        Build::Example { example, .. } => release.join("examples").join(format!("lib{example}.so")),
-    }
+    target_dir(root)
+        .join("release")
+        .join("examples")
+        .join(format!("lib{}.so", fmu.build.example))
 }
 
 fn cargo_build(root: &Path, args: &[&str], what: &'static str) -> Result<(), TaskError> {
@@ -175,23 +173,11 @@ fn cargo_build(root: &Path, args: &[&str], what: &'static str) -> Result<(), Tas
     }
 }
 
-/// Builds every FMU library: all packages in one cargo invocation (one
-/// feature resolution, so shared crates compile once), then the examples.
+/// Builds every FMU library (a cdylib example of its package).
 fn build_all(root: &Path) -> Result<Vec<PathBuf>, TaskError> {
-    let mut args: Vec<&str> = Vec::new();
     for fmu in FMUS {
-        if let Build::Package { package, .. } = fmu.build {
-            args.extend(["-p", package]);
-        }
-    }
-    if !args.is_empty() {
-        args.push("--lib");
-        cargo_build(root, &args, "the FMU packages")?;
-    }
-    for fmu in FMUS {
-        if let Build::Example { package, example } = fmu.build {
-            cargo_build(root, &["-p", package, "--example", example], fmu.name)?;
-        }
+        let Build { package, example } = fmu.build;
+        cargo_build(root, &["-p", package, "--example", example], fmu.name())?;
     }
     FMUS.iter()
         .map(|fmu| {
@@ -200,7 +186,7 @@ fn build_all(root: &Path) -> Result<Vec<PathBuf>, TaskError> {
                 Ok(lib)
             } else {
                 Err(TaskError::MissingLibrary {
-                    fmu: fmu.name,
+                    fmu: fmu.name(),
                     path: lib,
                 })
             }
@@ -213,15 +199,15 @@ fn dist(root: &Path) -> Result<(), TaskError> {
     let out = root.join("dist");
     let libs = build_all(root)?;
     for (fmu, lib) in FMUS.iter().zip(&libs) {
-        symbols::check(fmu.name, lib)?;
+        symbols::check(fmu.name(), lib)?;
         let d = (fmu.description)();
         let [(_, fmi2), (_, fmi3)] = generated(fmu)?;
         let html = d.html();
         for (standard, platform, xml) in
             [("fmi2", "linux64", &fmi2), ("fmi3", "x86_64-linux", &fmi3)]
         {
-            let path = out.join(standard).join(format!("{}.fmu", fmu.name));
-            package::write_fmu(&path, fmu.name, platform, xml, &html, lib)?;
+            let path = out.join(standard).join(format!("{}.fmu", fmu.name()));
+            package::write_fmu(&path, fmu.name(), platform, xml, &html, lib)?;
             println!("wrote {}", path.display());
         }
     }
@@ -268,12 +254,36 @@ mod tests {
 
     #[test]
     fn fmu_names_are_unique_and_match_their_tables() {
-        let mut names: Vec<_> = FMUS.iter().map(|f| f.name).collect();
+        let mut names: Vec<_> = FMUS.iter().map(|f| f.name()).collect();
         names.sort_unstable();
         names.dedup();
         assert_eq!(names.len(), FMUS.len());
         for fmu in FMUS {
             generated(fmu).unwrap();
         }
+    }
+
+    /// Every folder under `fmu/` with a committed `FMI2.xml` is in `FMUS`
+    /// and every entry's folder has one: the list cannot miss an FMU.
+    #[test]
+    fn the_list_is_the_fmu_folders() {
+        let root = workspace_root();
+        let mut found = Vec::new();
+        let mut dirs = vec![root.join("fmu")];
+        while let Some(dir) = dirs.pop() {
+            for entry in std::fs::read_dir(&dir).unwrap() {
+                let path = entry.unwrap().path();
+                if path.is_dir() && !path.ends_with("target") {
+                    dirs.push(path);
+                } else if path.file_name().is_some_and(|n| n == "FMI2.xml") {
+                    let folder = path.parent().unwrap().strip_prefix(&root).unwrap();
+                    found.push(folder.to_string_lossy().into_owned());
+                }
+            }
+        }
+        found.sort();
+        let mut listed: Vec<String> = FMUS.iter().map(|f| f.folder.to_string()).collect();
+        listed.sort();
+        assert_eq!(found, listed);
     }
 }

@@ -16,7 +16,7 @@ use controller::robot::{Pose, Robot};
 use controller::{Controller, Inputs, Params};
 use fmu_export::fmi_abi::fmi2::fmi2CallbackFunctions;
 use fmu_export::Model;
-use model_description::tables::admittance_controller as t;
+use admittance_controller::table as t;
 use model_description::{Causality, VarType};
 
 const N: usize = 20_000;

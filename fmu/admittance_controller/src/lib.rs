@@ -1,11 +1,14 @@
 //! The `AdmittanceController` FMU: adapts `controller::Controller` to the
-//! FMI export layer. Variables: `model_description::tables::admittance_controller`.
+//! FMI export layer. Variables: [`table`].
 //!
 //! Timing: one control cycle at every `start + k * t_s` inside a
 //! communication step `[t, t + h)` (several for a long step, none for a
 //! short one: the outputs hold). A cycle samples the inputs as set before
 //! the step, so outputs have no direct feedthrough (`dependencies=""`).
 
+pub use admittance_controller_table as table;
+
+use crate::table as t;
 use controller::robot::{Limits, RParam, Robot};
 use controller::{
     AdmittanceModel, Controller, ExtPinGate, Inputs, Outputs, ParamError, Params, StepError,
@@ -13,7 +16,6 @@ use controller::{
 };
 use fmu_export::sample_clock::SampleClock;
 use fmu_export::{Model, Values};
-use model_description::tables::admittance_controller as t;
 use model_description::FmuDescription;
 use thiserror::Error;
 

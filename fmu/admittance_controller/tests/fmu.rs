@@ -10,7 +10,7 @@ use __fmi2_exports::*;
 use admittance_controller::{params_from, AdmittanceControllerFmu};
 use controller::Params;
 use fmu_export::{Model, Values};
-use model_description::tables::admittance_controller as t;
+use admittance_controller::table as t;
 
 #[allow(dead_code)] // not every test uses every helper
 mod fmi2 {

@@ -11,7 +11,7 @@ use admittance_controller::AdmittanceControllerFmu;
 use controller::robot::{Pose, Robot};
 use fmu_export::fmi_abi::fmi2::fmi2CallbackFunctions;
 use fmu_export::Model;
-use model_description::tables::admittance_controller as t;
+use admittance_controller::table as t;
 
 #[global_allocator]
 static GLOBAL: alloc_count::CountingAllocator = alloc_count::CountingAllocator;

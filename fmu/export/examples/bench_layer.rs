@@ -9,7 +9,7 @@ use std::hint::black_box;
 use std::time::Instant;
 
 use fmu_export::fmi_abi::fmi2::fmi2CallbackFunctions;
-use fmu_export::model_description::tables::sampled_lag as t;
+use fmu_export::sampled_lag::table as t;
 use fmu_export::sampled_lag::SampledLag;
 use fmu_export::{Model, Values};
 

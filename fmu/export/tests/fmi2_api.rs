@@ -8,7 +8,7 @@ use std::ffi::{c_char, c_int, c_void};
 use std::ptr::{null, null_mut};
 
 use common::{cstr, fmi2_callbacks, Captured};
-use fmu_export::model_description::tables::sampled_lag as t;
+use fmu_export::sampled_lag::table as t;
 use fmu_export::sampled_lag::SampledLag;
 use fmu_export::Model;
 

@@ -6,7 +6,7 @@ use std::ffi::{c_int, c_void};
 use std::ptr::{null, null_mut};
 
 use common::{cstr, fmi3_logger, Captured};
-use fmu_export::model_description::tables::sampled_lag as t;
+use fmu_export::sampled_lag::table as t;
 use fmu_export::sampled_lag::SampledLag;
 use fmu_export::Model;
 

@@ -6,7 +6,7 @@ mod common;
 use std::ptr::null;
 
 use common::{cstr, fmi2_callbacks, fmi3_logger, Captured};
-use fmu_export::model_description::tables::sampled_lag as t;
+use fmu_export::sampled_lag::table as t;
 use fmu_export::sampled_lag::SampledLag;
 use fmu_export::Model;
 

@@ -7,8 +7,8 @@ use std::ffi::c_void;
 use std::ptr::null;
 
 use common::{cstr, fmi2_callbacks, Captured};
-use fmu_export::model_description::tables::sampled_lag as t;
 use fmu_export::model_description::FmuDescription;
+use fmu_export::sampled_lag::table as t;
 use fmu_export::{Model, Values};
 
 #[derive(Debug, thiserror::Error)]

@@ -1,12 +1,14 @@
 //! The `KneeRobot` FMU: adapts `plant::KneeRobot` to the FMI export layer.
-//! Variables: `model_description::tables::knee_robot`.
+//! Variables: [`table`].
 //!
 //! A `doStep(t, h)` holds the inputs set before it (tau, the limb's wrench)
 //! over `[t, t + h)`, integrates with the internal step, and writes the
 //! outputs at `t + h`; no output depends on an input of the same instant.
 
+pub use knee_robot_table as table;
+
+use crate::table as t;
 use fmu_export::{Model, Values};
-use model_description::tables::knee_robot as t;
 use model_description::FmuDescription;
 use plant::robot::{Limits, RParam, Robot};
 use plant::{Drive, Drives, KneeRobot, KneeRobotParams, PlantError, SensorParams};

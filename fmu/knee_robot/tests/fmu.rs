@@ -9,7 +9,7 @@ use fmu_export::Model;
 fmu_export::export_fmi!(knee_robot::KneeRobotFmu);
 use __fmi2_exports::*;
 use knee_robot::KneeRobotFmu;
-use model_description::tables::knee_robot as t;
+use knee_robot::table as t;
 use plant::robot::{Joints, Vector4};
 use plant::{KneeRobot, KneeRobotParams};
 

@@ -1,5 +1,5 @@
 //! The `PatientLeg` FMU: adapts `plant::PatientLeg` to the FMI export layer.
-//! Variables: `model_description::tables::patient_leg`.
+//! Variables: [`table`].
 //!
 //! The limb's wrench is a function of time, pose and velocity. The export
 //! layer updates outputs in `doStep` only, so a `doStep(t, h)` writes the
@@ -7,8 +7,10 @@
 //! co-simulation with a 1 ms step, the passive forces lag the pose by one
 //! step; with the default leg that is far inside its time constants).
 
+pub use patient_leg_table as table;
+
+use crate::table as t;
 use fmu_export::{Model, Values};
-use model_description::tables::patient_leg as t;
 use model_description::FmuDescription;
 use plant::robot::{Pose, Vector4};
 use plant::{Effort, LegParams, PatientLeg, PlantError, Push};

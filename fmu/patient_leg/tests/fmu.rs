@@ -1,6 +1,6 @@
 //! The PatientLeg FMU through its exported FMI 2.0 functions, in-process.
 
-use model_description::tables::patient_leg as t;
+use patient_leg::table as t;
 // The FMU's exported functions, in this program.
 fmu_export::export_fmi!(patient_leg::PatientLegFmu);
 use __fmi2_exports::*;

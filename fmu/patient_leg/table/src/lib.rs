@@ -9,13 +9,13 @@
 
 use plant::{Effort, LegParams, Push};
 
-use crate::model_info::{Capabilities, DefaultExperiment, FmuDescription, ModelInfo};
-use crate::units::{
+use model_description::units::{
     KILOGRAM, METRE, METRE_PER_SECOND, NEWTON, NEWTON_METRE, NEWTON_METRE_PER_RADIAN,
     NEWTON_METRE_SECOND_PER_RADIAN, NEWTON_PER_METRE, NEWTON_SECOND_PER_METRE, RADIAN,
     RADIAN_PER_SECOND, SECOND,
 };
-use crate::Variable;
+use model_description::Variable;
+use model_description::{Capabilities, DefaultExperiment, FmuDescription, ModelInfo};
 
 /// Push slots of the FMU.
 pub const PUSH_SLOTS: usize = 4;
@@ -124,7 +124,7 @@ fn push_amplitude(name: &'static str, desc: &'static str, k: usize, axis: usize)
     }
 }
 
-crate::variable_table! {
+model_description::variable_table! {
     // Inputs
     X = 1 => pose_input("x", "Platform pose: x_m", 0);
     Z = 2 => pose_input("z", "Platform pose: z_m", 1);

@@ -10,12 +10,12 @@
 
 use plant::KneeRobotParams;
 
-use crate::model_info::{Capabilities, DefaultExperiment, FmuDescription, ModelInfo};
-use crate::units::{
+use model_description::units::{
     DEGREE_UNIT, KILOGRAM, METRE, METRE_PER_SECOND, NEWTON, NEWTON_METRE, NEWTON_PER_METRE,
     NEWTON_SECOND_PER_METRE, PER_SECOND, RADIAN, RADIAN_PER_SECOND, SECOND,
 };
-use crate::Variable;
+use model_description::Variable;
+use model_description::{Capabilities, DefaultExperiment, FmuDescription, ModelInfo};
 
 fn defaults() -> KneeRobotParams {
     KneeRobotParams::default()
@@ -76,7 +76,7 @@ fn fixed_real(
     name: &'static str,
     desc: &'static str,
     value: f64,
-    unit: &'static crate::Unit,
+    unit: &'static model_description::Unit,
 ) -> Variable {
     Variable::real(name, desc)
         .fixed()
@@ -153,7 +153,7 @@ fn ft_noise(name: &'static str, desc: &'static str, axis: usize) -> Variable {
     ft_value(name, desc, defaults().sensors.ft_noise[axis], axis)
 }
 
-crate::variable_table! {
+model_description::variable_table! {
     // Inputs
     TAU1 = 1 => Variable::real("tau1", "Actuator force of actuator 1 (q13), positive extends").input().start_real(0.0).unit(&NEWTON);
     TAU2 = 2 => Variable::real("tau2", "Actuator force of actuator 2 (q23)").input().start_real(0.0).unit(&NEWTON);

@@ -4,9 +4,9 @@
 //! inputs, fixed and tunable parameters, held outputs, angles shown in deg),
 //! so the FMI layer can be tested before the real FMUs exist.
 
-use crate::model_info::{Capabilities, DefaultExperiment, FmuDescription, ModelInfo};
-use crate::units::{RADIAN, SECOND};
-use crate::{variable_table, Variable};
+use model_description::units::{RADIAN, SECOND};
+use model_description::{variable_table, Variable};
+use model_description::{Capabilities, DefaultExperiment, FmuDescription, ModelInfo};
 
 variable_table! {
     U = 1 => Variable::real("u", "Input angle the lag follows").input().start_real(0.0)

@@ -11,16 +11,16 @@
 use controller::robot::{Pose, Robot};
 use controller::Params;
 
-use crate::model_info::{Capabilities, DefaultExperiment, FmuDescription, ModelInfo};
-use crate::units::{
+use model_description::units::{
     DEGREE_UNIT, KILOGRAM, KILOGRAM_METRE_SQUARED, METRE, METRE_PER_SECOND, NEWTON, NEWTON_METRE,
     NEWTON_METRE_PER_RADIAN, NEWTON_METRE_SECOND_PER_RADIAN, NEWTON_PER_METRE, NEWTON_PER_VOLT,
     NEWTON_SECOND_PER_METRE, RADIAN, SECOND, VOLT,
 };
-use crate::Variable;
+use model_description::Variable;
+use model_description::{Capabilities, DefaultExperiment, FmuDescription, ModelInfo};
 
 /// The neutral pose of the spec, start value of the pose inputs.
-const NEUTRAL_POSE: [f64; 4] = robot::Pose::NEUTRAL.to_array();
+const NEUTRAL_POSE: [f64; 4] = Pose::NEUTRAL.to_array();
 
 fn defaults() -> Params {
     Params::default()
@@ -175,7 +175,7 @@ fn dead_zone(name: &'static str, desc: &'static str, axis: usize) -> Variable {
     )
 }
 
-crate::variable_table! {
+model_description::variable_table! {
     // Inputs
     X_R = 1 => pose_input("x_r", "Reference pose X_r: x", 0);
     Z_R = 2 => pose_input("z_r", "Reference pose X_r: z", 1);

@@ -1,10 +1,11 @@
-//! `SampledLag`, the layer's own test model (table in
-//! `model_description::tables::sampled_lag`): a first-order lag updated once
+//! `SampledLag`, the layer's own test model (variables in [`table`]): a first-order lag updated once
 //! per `t_s` of simulated time whatever the communication step, the same
 //! timing rule the controller FMU follows. Exported as an FMU by
-//! `examples/sampled_lag.rs`; used by the layer's tests and benchmark.
+//! `examples/sampled_lag/`; used by the layer's tests and benchmark.
 
-use model_description::tables::sampled_lag::{self as t, description};
+pub mod table;
+
+use self::table::{self as t, description};
 use model_description::FmuDescription;
 use thiserror::Error;
 
