@@ -50,7 +50,7 @@ pub trait Model: Sized + 'static {
     /// Why the model refused a step or an initialization.
     type Error: std::error::Error;
 
-    /// The FMU's information and variable table (from `model_description::tables`).
+    /// The FMU's information and variable table (its folder's `table` crate).
     fn description() -> FmuDescription;
 
     /// Build the model from the parameter and input values and write the
