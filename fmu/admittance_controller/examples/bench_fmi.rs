@@ -11,12 +11,12 @@ use std::time::Instant;
 // The FMU's exported functions, in this program.
 fmu_export::export_fmi!(admittance_controller::AdmittanceControllerFmu);
 use __fmi2_exports::*;
+use admittance_controller::table as t;
 use admittance_controller::AdmittanceControllerFmu;
 use controller::robot::{Pose, Robot};
 use controller::{Controller, Inputs, Params};
 use fmu_export::fmi_abi::fmi2::fmi2CallbackFunctions;
 use fmu_export::Model;
-use admittance_controller::table as t;
 use model_description::{Causality, VarType};
 
 const N: usize = 20_000;

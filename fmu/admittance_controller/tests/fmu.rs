@@ -7,10 +7,10 @@ use std::ptr::null_mut;
 // The FMU's exported functions, in this program.
 fmu_export::export_fmi!(admittance_controller::AdmittanceControllerFmu);
 use __fmi2_exports::*;
+use admittance_controller::table as t;
 use admittance_controller::{params_from, AdmittanceControllerFmu};
 use controller::Params;
 use fmu_export::{Model, Values};
-use admittance_controller::table as t;
 
 #[allow(dead_code)] // not every test uses every helper
 mod fmi2 {

@@ -7,11 +7,11 @@ use std::ptr::{null, null_mut};
 // The FMU's exported functions, in this program.
 fmu_export::export_fmi!(admittance_controller::AdmittanceControllerFmu);
 use __fmi2_exports::*;
+use admittance_controller::table as t;
 use admittance_controller::AdmittanceControllerFmu;
 use controller::robot::{Pose, Robot};
 use fmu_export::fmi_abi::fmi2::fmi2CallbackFunctions;
 use fmu_export::Model;
-use admittance_controller::table as t;
 
 #[global_allocator]
 static GLOBAL: alloc_count::CountingAllocator = alloc_count::CountingAllocator;

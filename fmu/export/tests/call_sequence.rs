@@ -19,8 +19,8 @@ use std::ptr::{null, null_mut};
 
 use common::{cstr, fmi2_callbacks, fmi3_logger, Captured};
 use fmu_export::call_sequence::{allowed, Call, FMI2, FMI3};
-use fmu_export::sampled_lag::table as t;
 use fmu_export::model_description::FmuDescription;
+use fmu_export::sampled_lag::table as t;
 use fmu_export::sampled_lag::SampledLag;
 use fmu_export::{Model, State, Values};
 

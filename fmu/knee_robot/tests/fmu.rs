@@ -8,8 +8,8 @@ use fmu_export::Model;
 // The FMU's exported functions, in this program.
 fmu_export::export_fmi!(knee_robot::KneeRobotFmu);
 use __fmi2_exports::*;
-use knee_robot::KneeRobotFmu;
 use knee_robot::table as t;
+use knee_robot::KneeRobotFmu;
 use plant::robot::{Joints, Vector4};
 use plant::{KneeRobot, KneeRobotParams};
 
