@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Creates the project's Python environment for the FMU tests: .venv at the
 # repository root with tests/python/requirements.txt installed (FMPy,
-# libcosimpy, pythonfmu, pythonfmu3, pytest, numpy). Idempotent: when the
+# libcosimpy, ecospy, pythonfmu, pythonfmu3, pytest, numpy). Idempotent: when the
 # environment exists and already satisfies the requirements nothing is
 # installed. Prints the environment's python at the end.
 #
@@ -33,10 +33,20 @@ if [[ ! -x "$PY" ]]; then
     fi
 fi
 
+# ecospy's native engine links Intel TBB, which Debian ships as libtbb12.
+if ! ldconfig -p 2>/dev/null | grep -q 'libtbb\.so\.12'; then
+    if command -v apt-get >/dev/null 2>&1 && [[ "$(id -u)" == 0 ]]; then
+        echo "venv.sh: installing libtbb12 (Debian) for ecospy" >&2
+        apt-get update -qq && apt-get install -y -qq libtbb12 >&2
+    else
+        echo "venv.sh: ecospy needs libtbb.so.12 (Debian: apt-get install libtbb12)" >&2
+    fi
+fi
+
 satisfied() {
     [[ -f "$STAMP" && "$(cat "$STAMP")" == "$want" ]] || return 1
     # The stamp can outlive a broken environment: check the imports too.
-    "$PY" -c "import fmpy, libcosimpy, pythonfmu, pythonfmu3, pytest, numpy" >/dev/null 2>&1
+    "$PY" -c "import fmpy, libcosimpy, ecospy, pythonfmu, pythonfmu3, pytest, numpy" >/dev/null 2>&1
 }
 
 if satisfied; then

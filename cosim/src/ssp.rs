@@ -5,8 +5,13 @@
 //! `<ssd:Connection>`s with an optional `<ssc:LinearTransformation>`, and
 //! `<ssd:DefaultExperiment>`. Not supported, and refused with an error naming
 //! the element: nested systems, connections to system connectors, parameter
-//! mappings. An annotation may give a component its own step:
-//! `<ssc:Annotation type="org.kneerehab.harness"><ComponentStep component="controller" stepSize="0.01"/></ssc:Annotation>`.
+//! mappings. Steps are read from the Open Simulation Platform's annotations
+//! (libcosim's, the form other tools read): a component's own step from
+//! `<ssd:Component><ssd:Annotations><ssc:Annotation type="com.opensimulationplatform"><osp:StepSizeHint value="0.01"/>`,
+//! the base step from `<ssd:DefaultExperiment><ssd:Annotations><ssc:Annotation type="com.opensimulationplatform"><osp:Algorithm><osp:FixedStepAlgorithm baseStepSize="0.001"/>`.
+//! Archives written before these carry
+//! `<ssc:Annotation type="org.kneerehab.harness"><ComponentStep component="controller" stepSize="0.01"/></ssc:Annotation>`,
+//! still read; where both give a component's step they must agree.
 
 use std::path::{Path, PathBuf};
 
@@ -18,9 +23,15 @@ pub mod write;
 
 pub use write::{ComponentDecl, Link, SystemDescription};
 
-/// The annotation type under which per-component steps are read and written
-/// (the value is kept for the archives already written with it).
+/// The annotation type of the per-component steps in archives written before
+/// the OSP annotations were (still read).
 pub const HARNESS_ANNOTATION: &str = "org.kneerehab.harness";
+
+/// The annotation type of the Open Simulation Platform (libcosim).
+pub const OSP_ANNOTATION: &str = "com.opensimulationplatform";
+
+/// The XML namespace of the `osp:` elements.
+pub const OSP_NAMESPACE: &str = "http://opensimulationplatform.com/SSP/OSPAnnotations";
 
 /// A parameter value as SSV writes it.
 #[derive(Debug, Clone, PartialEq)]
@@ -84,6 +95,16 @@ pub struct Ssd {
     pub start_time: Option<f64>,
     pub stop_time: Option<f64>,
     pub component_steps: Vec<(String, f64)>,
+    /// The default experiment's `osp:FixedStepAlgorithm baseStepSize`.
+    pub base_step: Option<f64>,
+}
+
+/// The `com.opensimulationplatform` annotations directly under `el`.
+fn osp_annotations(el: &Element) -> impl Iterator<Item = &Element> {
+    el.child("Annotations")
+        .into_iter()
+        .flat_map(|a| a.children_named("Annotation"))
+        .filter(|a| a.attr("type") == Some(OSP_ANNOTATION))
 }
 
 /// Loads an `.ssp` archive (unpacked once into the fmi_import cache) or an `.ssd` file.
@@ -248,12 +269,33 @@ impl Parser<'_> {
                 return Err(self.err(pb, "parameter bindings on the system level are not supported; bind them to components"));
             }
         }
-        let (mut start_time, mut stop_time) = (None, None);
+        let (mut start_time, mut stop_time, mut base_step) = (None, None, None);
         if let Some(de) = root.child("DefaultExperiment") {
             start_time = self.num(de, "startTime")?;
             stop_time = self.num(de, "stopTime")?;
+            for a in osp_annotations(de) {
+                for alg in a.children_named("Algorithm") {
+                    for f in alg.children_named("FixedStepAlgorithm") {
+                        base_step = Some(self.step_attr(f, "baseStepSize", "the base step")?);
+                    }
+                }
+            }
         }
         let mut component_steps = Vec::new();
+        for (c, el) in components.iter().zip(
+            system
+                .child("Elements")
+                .into_iter()
+                .flat_map(|e| e.children_named("Component")),
+        ) {
+            for a in osp_annotations(el) {
+                for hint in a.children_named("StepSizeHint") {
+                    let h =
+                        self.step_attr(hint, "value", &format!("the step of \"{}\"", c.name))?;
+                    component_steps.push((c.name.clone(), h));
+                }
+            }
+        }
         for holder in [root, system] {
             if let Some(anns) = holder.child("Annotations") {
                 for a in anns.children_named("Annotation") {
@@ -265,12 +307,18 @@ impl Parser<'_> {
                         let step = self
                             .num(cs, "stepSize")?
                             .ok_or_else(|| self.err(cs, "missing attribute `stepSize`"))?;
-                        if step.is_nan() || step <= 0.0 {
+                        if !(step.is_finite() && step > 0.0) {
                             return Err(
                                 self.err(cs, format!("stepSize of \"{comp}\" must be positive"))
                             );
                         }
-                        component_steps.push((comp, step));
+                        match component_steps.iter().find(|(n, _)| *n == comp) {
+                            Some((_, h)) if *h != step => {
+                                return Err(self.err(cs, format!("the step of \"{comp}\" is {step} s here and {h} s in its osp:StepSizeHint")));
+                            }
+                            Some(_) => {}
+                            None => component_steps.push((comp, step)),
+                        }
                     }
                 }
             }
@@ -295,7 +343,23 @@ impl Parser<'_> {
             start_time,
             stop_time,
             component_steps,
+            base_step,
         })
+    }
+
+    /// A positive, finite step size from attribute `attr` of `el`.
+    fn step_attr(&self, el: &Element, attr: &str, what: &str) -> Result<f64> {
+        let h = self
+            .num(el, attr)?
+            .ok_or_else(|| self.err(el, format!("missing attribute `{attr}`")))?;
+        if h.is_finite() && h > 0.0 {
+            Ok(h)
+        } else {
+            Err(self.err(
+                el,
+                format!("{what} {attr}=\"{h}\" must be a positive number of seconds"),
+            ))
+        }
     }
 
     fn resolve(&self, uri: &str) -> PathBuf {
@@ -455,6 +519,14 @@ impl Parser<'_> {
         if let Some(lt) = c.child("LinearTransformation") {
             factor = self.num(lt, "factor")?.unwrap_or(1.0);
             offset = self.num(lt, "offset")?.unwrap_or(0.0);
+            for (name, v) in [("factor", factor), ("offset", offset)] {
+                if !v.is_finite() {
+                    return Err(self.err(
+                        lt,
+                        format!("LinearTransformation {name} = {v} is not a finite number"),
+                    ));
+                }
+            }
         }
         for other in [
             "BooleanMappingTransformation",
@@ -578,5 +650,82 @@ mod tests {
         )
         .unwrap_err();
         assert!(matches!(err, CosimError::Xml { .. }));
+    }
+
+    fn parsed(text: &str) -> Result<Ssd> {
+        parse(
+            text,
+            Path::new("x.ssd"),
+            Path::new("/base"),
+            Path::new("x.ssd"),
+        )
+    }
+
+    #[test]
+    fn the_written_osp_steps_are_read_back() {
+        use crate::ssp::{ComponentDecl, Link, SystemDescription};
+        let d = SystemDescription {
+            name: "s".into(),
+            description: "d".into(),
+            components: ["a", "b"]
+                .iter()
+                .map(|n| ComponentDecl {
+                    name: n.to_string(),
+                    fmu_file: format!("{n}.fmu"),
+                })
+                .collect(),
+            links: vec![Link::new(("a", "y"), ("b", "u"), Some(2.0))],
+            component_steps: vec![("a".into(), 0.01)],
+            start_time: 0.0,
+            stop_time: 10.0,
+        };
+        let text = d.ssd_text_with(Some(1e-3));
+        assert!(
+            text.contains(r#"<ssc:Annotation type="com.opensimulationplatform"><osp:StepSizeHint value="0.01"/></ssc:Annotation>"#)
+                && text.contains(r#"<osp:FixedStepAlgorithm baseStepSize="0.001"/>"#)
+                && text.contains(r#"xmlns:osp="http://opensimulationplatform.com/SSP/OSPAnnotations""#),
+            "{text}"
+        );
+        let ssd = parsed(&text).unwrap();
+        assert_eq!(ssd.component_steps, vec![("a".to_string(), 0.01)]);
+        assert_eq!(ssd.base_step, Some(1e-3));
+        // Without a base step there is no algorithm annotation.
+        assert_eq!(parsed(&d.ssd_text()).unwrap().base_step, None);
+    }
+
+    #[test]
+    fn a_legacy_step_annotation_must_agree_with_the_osp_hint() {
+        let both = SSD.replace(
+            "</ssd:ParameterBindings>\n      </ssd:Component>",
+            "</ssd:ParameterBindings>\n        <ssd:Annotations><ssc:Annotation type=\"com.opensimulationplatform\"><osp:StepSizeHint value=\"0.02\"/></ssc:Annotation></ssd:Annotations>\n      </ssd:Component>",
+        );
+        let err = parsed(&both).unwrap_err().to_string();
+        assert!(err.contains("0.01 s here and 0.02 s"), "{err}");
+        let agree = both.replace("value=\"0.02\"", "value=\"0.01\"");
+        assert_eq!(
+            parsed(&agree).unwrap().component_steps,
+            vec![("a".to_string(), 0.01)]
+        );
+        let zero = agree.replace("value=\"0.01\"", "value=\"0\"");
+        assert!(parsed(&zero)
+            .unwrap_err()
+            .to_string()
+            .contains("must be a positive"));
+    }
+
+    #[test]
+    fn a_non_finite_linear_transformation_is_refused() {
+        for bad in [
+            "factor=\"NaN\"",
+            "factor=\"inf\"",
+            "factor=\"-2\" offset=\"nan\"",
+        ] {
+            let text = SSD.replace("factor=\"-2\" offset=\"0.5\"", bad);
+            let err = parsed(&text).unwrap_err().to_string();
+            assert!(
+                err.contains("not a finite number") && err.contains("line 21"),
+                "{bad}: {err}"
+            );
+        }
     }
 }

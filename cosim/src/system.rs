@@ -169,7 +169,7 @@ impl SystemSpec {
             connections: Vec::new(),
             start_time: ssd.start_time,
             stop_time: ssd.stop_time,
-            step_size,
+            step_size: ssd.base_step.or(step_size),
             component_steps: Vec::new(),
             single_fmu: false,
         };

@@ -3,8 +3,8 @@
 over fmpy.fmi2 instances doing the same multi-rate Jacobi steps, and the
 wall time of both.
 
-The Python master reads the same SSD (components, connections, the harness's
-ComponentStep annotation) and repeats the harness's schedule: at each base
+The Python master reads the same SSD (components, connections,
+libcosim's osp:StepSizeHint annotations) and repeats the harness's schedule: at each base
 tick, components whose step starts there first publish their outputs (held
 in between), then read their inputs and step. Initialization exchanges
 outputs and inputs in initialization mode in declaration order until no
@@ -27,6 +27,7 @@ from fmpy.fmi2 import FMU2Slave
 ROOT = Path(__file__).resolve().parents[2]
 SSP = Path(os.environ.get("KNEE_SSP", ROOT / "dist" / "systems" / "knee_rotation.ssp"))
 NS = {"ssd": "http://ssp-standard.org/SSP1/SystemStructureDescription", "ssc": "http://ssp-standard.org/SSP1/SystemStructureCommon"}
+OSP = "http://opensimulationplatform.com/SSP/OSPAnnotations"
 
 def needs_knee(test):
     """The test needs dist/systems/knee_rotation.ssp, which conftest builds
@@ -68,7 +69,12 @@ def python_master(tmp_path, stop, ssp=SSP):
         lt = c.find("ssc:LinearTransformation", NS)
         factor, offset = (float(lt.get("factor", 1)), float(lt.get("offset", 0))) if lt is not None else (1.0, 0.0)
         comps[c.get("endElement")].inputs.append((c.get("endConnector"), (c.get("startElement"), c.get("startConnector")), factor, offset))
+    # Component steps: libcosim's osp:StepSizeHint (what the archive is written
+    # with), or the older harness annotation of hand-written test systems.
     steps = {cs.get("component"): float(cs.get("stepSize")) for cs in root.iter("ComponentStep")}
+    for el in root.iter(f"{{{NS['ssd']}}}Component"):
+        for hint in el.iter(f"{{{OSP}}}StepSizeHint"):
+            steps[el.get("name")] = float(hint.get("value"))
     h = min(float(c.md.defaultExperiment.stepSize) for c in comps.values() if c.md.defaultExperiment and c.md.defaultExperiment.stepSize)
     ratio = {n: int(round(steps.get(n, h) / h)) for n in comps}
     order = list(comps)

@@ -3,13 +3,20 @@
 //!
 //! What is written is what [`super::load`] reads: components with their
 //! connectors, connections with an optional linear factor, the per-component
-//! steps as the [`HARNESS_ANNOTATION`] annotation, and a default experiment.
+//! steps and the base step, and a default experiment.
+//!
+//! The steps are written in the one form other SSP 1.0 tools read: the Open
+//! Simulation Platform's annotations (libcosim), `<osp:StepSizeHint
+//! value>` on each multi-rate component and `<osp:FixedStepAlgorithm
+//! baseStepSize>` in the default experiment. SSP 1.0 itself has no
+//! per-component step; tools without these annotations (FMPy, Ecos) step
+//! every component at the base step.
 
 use std::fmt::Write as _;
 use std::io::Write as _;
 use std::path::{Path, PathBuf};
 
-use super::HARNESS_ANNOTATION;
+use super::{OSP_ANNOTATION, OSP_NAMESPACE};
 use crate::error::{CosimError, Result};
 use crate::system::SystemSpec;
 
@@ -61,15 +68,23 @@ fn escape(s: &str) -> String {
 }
 
 impl SystemDescription {
-    /// The `SystemStructure.ssd` text, FMUs referenced under `resources/`.
+    /// The `SystemStructure.ssd` text, FMUs referenced under `resources/`,
+    /// without a base step.
     pub fn ssd_text(&self) -> String {
+        self.ssd_text_with(None)
+    }
+
+    /// The `SystemStructure.ssd` text with `base_step` (s) as the default
+    /// experiment's fixed-step algorithm.
+    pub fn ssd_text_with(&self, base_step: Option<f64>) -> String {
         let mut x = String::new();
         let _ = write!(
             x,
             r#"<?xml version="1.0" encoding="UTF-8"?>
 <ssd:SystemStructureDescription version="1.0" name="{name}"
     xmlns:ssd="http://ssp-standard.org/SSP1/SystemStructureDescription"
-    xmlns:ssc="http://ssp-standard.org/SSP1/SystemStructureCommon">
+    xmlns:ssc="http://ssp-standard.org/SSP1/SystemStructureCommon"
+    xmlns:osp="{OSP_NAMESPACE}">
   <ssd:System name="{name}" description="{description}">
     <ssd:Elements>
 "#,
@@ -91,7 +106,14 @@ impl SystemDescription {
                     let _ = writeln!(x, "          <ssd:Connector name=\"{}\" kind=\"input\"><ssc:Real/></ssd:Connector>", escape(&l.to.1));
                 }
             }
-            x.push_str("        </ssd:Connectors>\n      </ssd:Component>\n");
+            x.push_str("        </ssd:Connectors>\n");
+            if let Some((_, h)) = self.component_steps.iter().find(|(n, _)| n == &c.name) {
+                let _ = writeln!(
+                    x,
+                    "        <ssd:Annotations>\n          <ssc:Annotation type=\"{OSP_ANNOTATION}\"><osp:StepSizeHint value=\"{h}\"/></ssc:Annotation>\n        </ssd:Annotations>"
+                );
+            }
+            x.push_str("      </ssd:Component>\n");
         }
         x.push_str("    </ssd:Elements>\n    <ssd:Connections>\n");
         for l in &self.links {
@@ -112,23 +134,14 @@ impl SystemDescription {
             }
         }
         x.push_str("    </ssd:Connections>\n");
-        if !self.component_steps.is_empty() {
-            let _ = write!(
-                x,
-                "    <ssd:Annotations>\n      <ssc:Annotation type=\"{HARNESS_ANNOTATION}\">"
-            );
-            for (c, h) in &self.component_steps {
-                let _ = write!(
-                    x,
-                    "<ComponentStep component=\"{}\" stepSize=\"{h}\"/>",
-                    escape(c)
-                );
-            }
-            x.push_str("</ssc:Annotation>\n    </ssd:Annotations>\n");
-        }
+        let algorithm = base_step.map_or(String::new(), |h| {
+            format!(
+                "\n    <ssd:Annotations>\n      <ssc:Annotation type=\"{OSP_ANNOTATION}\"><osp:Algorithm><osp:FixedStepAlgorithm baseStepSize=\"{h}\"/></osp:Algorithm></ssc:Annotation>\n    </ssd:Annotations>\n  "
+            )
+        });
         let _ = writeln!(
             x,
-            "  </ssd:System>\n  <ssd:DefaultExperiment startTime=\"{}\" stopTime=\"{}\"/>\n</ssd:SystemStructureDescription>",
+            "  </ssd:System>\n  <ssd:DefaultExperiment startTime=\"{}\" stopTime=\"{}\">{algorithm}</ssd:DefaultExperiment>\n</ssd:SystemStructureDescription>",
             self.start_time, self.stop_time
         );
         x
@@ -137,8 +150,10 @@ impl SystemDescription {
     /// Writes the `.ssp` archive `path` with the FMU files `fmus` (each
     /// stored under `resources/` by its file name), then loads it back
     /// through every SSP check before it replaces an older archive, so a
-    /// failed write never leaves a broken system in place.
+    /// failed write never leaves a broken system in place. The base step is
+    /// the smallest default step of the FMUs.
     pub fn write_archive(&self, path: &Path, fmus: &[PathBuf]) -> Result<PathBuf> {
+        let mut base_step: Option<f64> = None;
         for f in fmus {
             if !f.is_file() {
                 return Err(CosimError::File {
@@ -146,6 +161,19 @@ impl SystemDescription {
                     message: "missing".into(),
                 });
             }
+            let fmu = fmi_import::Fmu::open(f).map_err(|e| CosimError::File {
+                path: f.clone(),
+                message: e.to_string(),
+            })?;
+            let step = fmu
+                .model_description
+                .default_experiment
+                .and_then(|d| d.step_size)
+                .filter(|h| h.is_finite() && *h > 0.0);
+            base_step = match (base_step, step) {
+                (Some(a), Some(b)) => Some(a.min(b)),
+                (a, b) => a.or(b),
+            };
         }
         let dir = path.parent().unwrap_or(Path::new("."));
         std::fs::create_dir_all(dir).map_err(|e| CosimError::File {
@@ -171,7 +199,8 @@ impl SystemDescription {
             let o = zip::write::SimpleFileOptions::default()
                 .compression_method(zip::CompressionMethod::Deflated);
             z.start_file("SystemStructure.ssd", o).map_err(zerr)?;
-            z.write_all(self.ssd_text().as_bytes()).map_err(ioerr)?;
+            z.write_all(self.ssd_text_with(base_step).as_bytes())
+                .map_err(ioerr)?;
             for f in fmus {
                 let bytes = std::fs::read(f).map_err(|e| CosimError::File {
                     path: f.clone(),
