@@ -5,7 +5,7 @@
 //! cycle), and the analog output card's open handle (the fork's copy of the
 //! vendor library's state and of the driver's file descriptor). It polls
 //! every millisecond; when the heartbeat has not moved for
-//! `watchdog.timeout_s`, or the adapter has died (it is re-parented), it
+//! `watchdog.timeout_s` (timed from the first heartbeat), or the adapter has died (it is re-parented), it
 //! writes zero volts through that handle and flags the page; it goes on
 //! writing zero every millisecond while the heartbeat stays silent, and
 //! the loop, should it resume, sees the flag and latches the `watchdog`
@@ -149,8 +149,10 @@ fn sleep_ns(ns: i64) {
 }
 
 fn watch(page: &Page, parent: libc::pid_t, timeout_ns: i64, zero: &mut dyn FnMut() -> bool) {
+    // The silence is timed from the first heartbeat: before it the loop has
+    // written nothing but the 0 V of opening the card.
     let mut last_beat = page.heartbeat.load(Ordering::Acquire);
-    let mut last_change = clock::now_ns();
+    let mut last_change: Option<i64> = None;
     let mut tripped = false;
     loop {
         sleep_ns(POLL_NS);
@@ -162,11 +164,11 @@ fn watch(page: &Page, parent: libc::pid_t, timeout_ns: i64, zero: &mut dyn FnMut
         let beat = page.heartbeat.load(Ordering::Acquire);
         if beat != last_beat {
             last_beat = beat;
-            last_change = now;
+            last_change = Some(now);
         }
         // SAFETY: getppid has no preconditions.
         let orphaned = unsafe { libc::getppid() } != parent;
-        let silent = now - last_change;
+        let silent = last_change.map_or(0, |t| now - t);
         if orphaned || silent > timeout_ns {
             if !zero() {
                 say(b"hw_adapter watchdog: writing zero volts failed\n");

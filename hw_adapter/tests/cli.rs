@@ -48,7 +48,10 @@ fn config(dir: &Path, library: &str, natnet: u16, netft: u16, fmu: &Path) -> Pat
             }
         })
         .collect::<Vec<_>>()
-        .join("\n");
+        .join("\n")
+        // The shared test VM stalls a loop for tens of milliseconds at times;
+        // the shipped 50 ms would then (rightly) zero the drives.
+        + "\n[watchdog]\ntimeout_s = 0.1\n";
     let p = dir.join(format!("cli-{natnet}.toml"));
     std::fs::write(&p, text).unwrap();
     p

@@ -15,6 +15,11 @@ use crate::controller::Controller;
 use crate::isolation::shm::{self, Shared};
 use crate::rt::clock;
 
+/// The host wakes this long before the next request is due and spins...
+const EARLY_NS: i64 = 300_000;
+/// ...until this long after it (then it sleeps on the futex).
+const LATE_NS: i64 = 700_000;
+
 /// Serves the parent until TERMINATE; an error is reported through the
 /// region when possible and returned.
 pub fn serve(config: &Path, fd: RawFd) -> Result<(), String> {
@@ -81,14 +86,34 @@ pub fn serve(config: &Path, fd: RawFd) -> Result<(), String> {
     }
     shm::publish(shared.host_state(), shm::HOST_READY);
 
+    // Waking a sleeping process costs tens of microseconds (more on a VM,
+    // whose idle vCPU must be woken too). The requests come once a period,
+    // so the host sleeps until just before the next one is due and spins
+    // for it; a request that comes later than that is waited for on the
+    // futex.
+    let period_ns = (cfg.r#loop.period_s * 1e9).round() as i64;
+    let mut expected: Option<i64> = None;
     let mut seen = shared.request_seq().load(Ordering::Acquire);
     loop {
         let seq = shared.request_seq().load(Ordering::Acquire);
         if seq == seen {
-            shm::futex_wait(shared.request_seq(), seen, None);
+            match expected.take() {
+                Some(due) => {
+                    clock::sleep_until(due - EARLY_NS, || false);
+                    while shared.request_seq().load(Ordering::Acquire) == seen
+                        && clock::now_ns() < due + LATE_NS
+                    {
+                        std::hint::spin_loop();
+                    }
+                }
+                None => {
+                    shm::futex_wait(shared.request_seq(), seen, None);
+                }
+            }
             continue;
         }
         seen = seq;
+        expected = Some(clock::now_ns() + period_ns);
         let req = shared.read_request();
         match req.kind {
             shm::KIND_STEP => step(&shared, &mut ctl, &req),

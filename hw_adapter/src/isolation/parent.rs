@@ -21,8 +21,10 @@ use crate::isolation::{
 use crate::rt::clock;
 use crate::safety::Fault;
 
-/// Spin this long for the answer before sleeping on the futex.
-const SPIN_NS: i64 = 50_000;
+/// Spin this long for the answer before sleeping on the futex (the
+/// controller's step takes about 25 us; sleeping would add the cost of a
+/// wake-up, tens of microseconds, to every exchange).
+const SPIN_NS: i64 = 300_000;
 /// Longest futex sleep between looks at the stop flag and the host.
 const SLICE_NS: i64 = 1_000_000;
 /// The first step may take this long: an FMU's first doStep often does

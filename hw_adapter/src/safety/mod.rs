@@ -606,6 +606,43 @@ mod tests {
     }
 
     #[test]
+    fn a_reset_ramps_from_the_hold_at_the_rate_limit() {
+        // 300 V/s at 10 ms: at most 3 V per cycle.
+        let mut s = safety();
+        s.observe(0, 0.0, &reading(), false);
+        // The start ramps from the 0 V of the open too: 9 V is reached in steps.
+        assert_eq!(s.output([9.0; 4], Q), [3.0; 4]);
+        s.raise(Fault::MocapStale { age_ms: 60.0 });
+        let hold = s.output([9.0; 4], Q);
+        assert!((hold[0] - TAU_G[0] / NPV[0]).abs() < 1e-3);
+        s.note_command(Some(Q));
+        s.request_reset();
+        assert!(s.observe(2, 0.02, &reading(), false));
+        // The controller asks for 9 V at once: the written volts ramp from
+        // the hold, and the ramp is not a fault.
+        let mut last = hold;
+        for k in 0..5 {
+            s.check_command([9.0; 4]);
+            let u = s.output([9.0; 4], Q);
+            for i in 0..4 {
+                assert!(
+                    (u[i] - last[i]).abs() <= 3.0 + 1e-9,
+                    "cycle {k}: u{} {} -> {}",
+                    i + 1,
+                    last[i],
+                    u[i]
+                );
+            }
+            last = u;
+        }
+        assert_eq!(last, [9.0; 4]);
+        assert_eq!(s.fault_names(), vec!["mocap_stale"]);
+        // Once the ramp has converged, a jump is a voltage_rate fault.
+        s.check_command([0.0; 4]);
+        assert_eq!(s.fault_names(), vec!["mocap_stale", "voltage_rate"]);
+    }
+
+    #[test]
     fn estop_is_zero_volts() {
         let mut s = safety();
         s.observe(0, 0.0, &reading(), true);
