@@ -226,13 +226,16 @@ command_port = {np}
 version = "4.1"
 fixed_body_id = 1
 mobile_body_id = 2
-max_age_s = 0.1
+# Generous sensor watchdogs: the loopback servers run under SCHED_OTHER on a
+# loaded two-core machine (and a spinning controller holds a core at
+# SCHED_FIFO until its deadline); these tests are about the controller.
+max_age_s = 0.5
 [netft]
 address = "127.0.0.1"
 port = {fp}
 counts_per_force = 1000000.0
 counts_per_torque = 1000000.0
-max_age_s = 0.1
+max_age_s = 0.5
 max_sequence_gap = 100
 [drives]
 newton_per_volt = [28.4628, 28.4628, 28.4628, 246.6779]
