@@ -74,6 +74,7 @@ pub fn to_ssv(id: &Identification, name: &str) -> String {
                 &a.reflected_mass_kg,
                 "reflected drive mass (kg)",
             ),
+            (breakaway_name(i), &a.breakaway_n, "breakaway friction (N)"),
         ] {
             match (e.identified, e.value) {
                 (true, Some(v)) if v >= 0.0 => {
