@@ -8,204 +8,10 @@ use std::path::{Path, PathBuf};
 
 use crate::xml::{self, Element};
 
-/// FMI major version of an FMU.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum FmiVersion {
-    V2,
-    V3,
-}
-
-/// The type of a variable. FMI 2 `Real` is `Float64`, FMI 2 `Integer` is `Int32`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum VarType {
-    Float64,
-    Float32,
-    Int8,
-    UInt8,
-    Int16,
-    UInt16,
-    Int32,
-    UInt32,
-    Int64,
-    UInt64,
-    Boolean,
-    String,
-    /// FMI 2: an fmi2Integer; FMI 3: an fmi3Int64.
-    Enumeration,
-    Binary,
-    Clock,
-}
-
-impl VarType {
-    /// The type's element name in the FMI version's XML.
-    pub fn xml_name(self, version: FmiVersion) -> &'static str {
-        match (self, version) {
-            (VarType::Float64, FmiVersion::V2) => "Real",
-            (VarType::Int32, FmiVersion::V2) => "Integer",
-            (VarType::Float64, _) => "Float64",
-            (VarType::Float32, _) => "Float32",
-            (VarType::Int8, _) => "Int8",
-            (VarType::UInt8, _) => "UInt8",
-            (VarType::Int16, _) => "Int16",
-            (VarType::UInt16, _) => "UInt16",
-            (VarType::Int32, _) => "Int32",
-            (VarType::UInt32, _) => "UInt32",
-            (VarType::Int64, _) => "Int64",
-            (VarType::UInt64, _) => "UInt64",
-            (VarType::Boolean, _) => "Boolean",
-            (VarType::String, _) => "String",
-            (VarType::Enumeration, _) => "Enumeration",
-            (VarType::Binary, _) => "Binary",
-            (VarType::Clock, _) => "Clock",
-        }
-    }
-
-    /// Floating-point types (values exchanged as f64).
-    pub fn is_real(self) -> bool {
-        matches!(self, VarType::Float64 | VarType::Float32)
-    }
-
-    /// Integer and enumeration types (values exchanged as i64).
-    pub fn is_integer(self) -> bool {
-        matches!(
-            self,
-            VarType::Int8
-                | VarType::UInt8
-                | VarType::Int16
-                | VarType::UInt16
-                | VarType::Int32
-                | VarType::UInt32
-                | VarType::Int64
-                | VarType::UInt64
-                | VarType::Enumeration
-        )
-    }
-
-    fn from_fmi2(name: &str) -> Option<VarType> {
-        Some(match name {
-            "Real" => VarType::Float64,
-            "Integer" => VarType::Int32,
-            "Boolean" => VarType::Boolean,
-            "String" => VarType::String,
-            "Enumeration" => VarType::Enumeration,
-            _ => return None,
-        })
-    }
-
-    fn from_fmi3(name: &str) -> Option<VarType> {
-        Some(match name {
-            "Float64" => VarType::Float64,
-            "Float32" => VarType::Float32,
-            "Int8" => VarType::Int8,
-            "UInt8" => VarType::UInt8,
-            "Int16" => VarType::Int16,
-            "UInt16" => VarType::UInt16,
-            "Int32" => VarType::Int32,
-            "UInt32" => VarType::UInt32,
-            "Int64" => VarType::Int64,
-            "UInt64" => VarType::UInt64,
-            "Boolean" => VarType::Boolean,
-            "String" => VarType::String,
-            "Enumeration" => VarType::Enumeration,
-            "Binary" => VarType::Binary,
-            "Clock" => VarType::Clock,
-            _ => return None,
-        })
-    }
-}
-
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Causality {
-    Parameter,
-    CalculatedParameter,
-    StructuralParameter,
-    Input,
-    Output,
-    Local,
-    Independent,
-}
-
-impl Causality {
-    pub fn as_str(self) -> &'static str {
-        match self {
-            Causality::Parameter => "parameter",
-            Causality::CalculatedParameter => "calculatedParameter",
-            Causality::StructuralParameter => "structuralParameter",
-            Causality::Input => "input",
-            Causality::Output => "output",
-            Causality::Local => "local",
-            Causality::Independent => "independent",
-        }
-    }
-    fn parse(s: &str) -> Option<Causality> {
-        Some(match s {
-            "parameter" => Causality::Parameter,
-            "calculatedParameter" => Causality::CalculatedParameter,
-            "structuralParameter" => Causality::StructuralParameter,
-            "input" => Causality::Input,
-            "output" => Causality::Output,
-            "local" => Causality::Local,
-            "independent" => Causality::Independent,
-            _ => return None,
-        })
-    }
-}
-
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Variability {
-    Constant,
-    Fixed,
-    Tunable,
-    Discrete,
-    Continuous,
-}
-
-impl Variability {
-    pub fn as_str(self) -> &'static str {
-        match self {
-            Variability::Constant => "constant",
-            Variability::Fixed => "fixed",
-            Variability::Tunable => "tunable",
-            Variability::Discrete => "discrete",
-            Variability::Continuous => "continuous",
-        }
-    }
-    fn parse(s: &str) -> Option<Variability> {
-        Some(match s {
-            "constant" => Variability::Constant,
-            "fixed" => Variability::Fixed,
-            "tunable" => Variability::Tunable,
-            "discrete" => Variability::Discrete,
-            "continuous" => Variability::Continuous,
-            _ => return None,
-        })
-    }
-}
-
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Initial {
-    Exact,
-    Approx,
-    Calculated,
-}
-
-impl Initial {
-    pub fn as_str(self) -> &'static str {
-        match self {
-            Initial::Exact => "exact",
-            Initial::Approx => "approx",
-            Initial::Calculated => "calculated",
-        }
-    }
-    fn parse(s: &str) -> Option<Initial> {
-        Some(match s {
-            "exact" => Initial::Exact,
-            "approx" => Initial::Approx,
-            "calculated" => Initial::Calculated,
-            _ => return None,
-        })
-    }
-}
+/// The schema vocabulary shared with the writer (`fmi_schema`): FMI
+/// version, variable types (FMI 2 `Real` is `Float64`, `Integer` is
+/// `Int32`), causality, variability, initial, and their XML spellings.
+pub use fmi_schema::{Causality, FmiVersion, Initial, Variability, VariableType as VarType};
 
 /// One model variable (scalar; FMI 3 arrays are kept with `is_array` set).
 #[derive(Debug, Clone, PartialEq)]
@@ -357,6 +163,26 @@ impl ModelDescription {
             Some((_, Some(deps))) => deps.contains(&input),
             _ => true,
         }
+    }
+
+    /// FMPy's check of every variable's (causality, variability, initial)
+    /// against the standard's table of legal combinations: every illegal
+    /// one, in variable order (the reader itself accepts them, as many
+    /// importers do).
+    pub fn illegal_combinations(&self) -> Vec<(&str, fmi_schema::CombinationError)> {
+        self.variables
+            .iter()
+            .filter_map(|v| {
+                fmi_schema::check_combination(
+                    self.fmi_version,
+                    v.causality,
+                    v.variability,
+                    v.initial,
+                )
+                .err()
+                .map(|e| (v.name.as_str(), e))
+            })
+            .collect()
     }
 
     /// The model identifier of the Co-Simulation interface.
@@ -606,7 +432,7 @@ impl Parser<'_> {
         })?;
         let causality = match el.attr("causality") {
             None => Causality::Local,
-            Some(s) => Causality::parse(s).ok_or_else(|| {
+            Some(s) => Causality::from_xml(s).ok_or_else(|| {
                 self.invalid(
                     el,
                     format!("variable \"{name}\": unknown causality \"{s}\""),
@@ -623,7 +449,7 @@ impl Parser<'_> {
             // Default per the standards: continuous for Real/Float, discrete otherwise.
             None if var_type.is_real() => Variability::Continuous,
             None => Variability::Discrete,
-            Some(s) => Variability::parse(s).ok_or_else(|| {
+            Some(s) => Variability::from_xml(s).ok_or_else(|| {
                 self.invalid(
                     el,
                     format!("variable \"{name}\": unknown variability \"{s}\""),
@@ -632,7 +458,7 @@ impl Parser<'_> {
         };
         let initial = match el.attr("initial") {
             None => None,
-            Some(s) => Some(Initial::parse(s).ok_or_else(|| {
+            Some(s) => Some(Initial::from_xml(s).ok_or_else(|| {
                 self.invalid(el, format!("variable \"{name}\": unknown initial \"{s}\""))
             })?),
         };
@@ -650,9 +476,9 @@ impl Parser<'_> {
             let type_el = sv
                 .children
                 .iter()
-                .find(|c| VarType::from_fmi2(&c.name).is_some())
+                .find(|c| VarType::from_xml(FmiVersion::V2, &c.name).is_some())
                 .ok_or_else(|| self.invalid(sv, format!("variable \"{}\" has no type element (Real, Integer, Boolean, String, Enumeration)", sv.attr("name").unwrap_or("?"))))?;
-            let var_type = VarType::from_fmi2(&type_el.name).expect("checked above");
+            let var_type = VarType::from_xml(FmiVersion::V2, &type_el.name).expect("checked above");
             let (name, value_reference, causality, variability, initial) =
                 self.common(sv, var_type, FmiVersion::V2)?;
             if !names.insert(name.clone()) {
@@ -691,7 +517,7 @@ impl Parser<'_> {
         let mut vars: Vec<(Variable, &Element)> = Vec::new();
         let mut by_vr = std::collections::HashMap::new();
         for el in &mv.children {
-            let var_type = VarType::from_fmi3(&el.name).ok_or_else(|| {
+            let var_type = VarType::from_xml(FmiVersion::V3, &el.name).ok_or_else(|| {
                 self.invalid(el, format!("unknown variable element <{}>", el.name))
             })?;
             let (name, value_reference, causality, variability, initial) =
@@ -860,6 +686,29 @@ mod tests {
         );
         // No ModelStructure: conservatively dependent.
         assert!(md.output_depends_on(0, 1));
+    }
+
+    #[test]
+    fn illegal_combinations_are_all_listed() {
+        let bad = FMI2
+            .replace(
+                "name=\"x\" valueReference=\"1\" causality=\"output\"",
+                "name=\"x\" valueReference=\"1\" causality=\"output\" variability=\"fixed\"",
+            )
+            .replace(
+                "causality=\"parameter\" variability=\"fixed\"",
+                "causality=\"parameter\" variability=\"fixed\" initial=\"calculated\"",
+            );
+        let md = ModelDescription::parse(&bad, Path::new("m.xml")).unwrap();
+        let problems = md.illegal_combinations();
+        assert_eq!(problems.len(), 2, "{problems:?}");
+        assert_eq!(problems[0].0, "x");
+        assert_eq!(
+            problems[1].1.to_string(),
+            "initial=\"calculated\" is not allowed with causality=\"parameter\" and variability=\"fixed\" (allowed: exact)"
+        );
+        let good = ModelDescription::parse(FMI2, Path::new("m.xml")).unwrap();
+        assert!(good.illegal_combinations().is_empty());
     }
 
     #[test]

@@ -86,9 +86,25 @@ pub enum TableError {
         fmu: &'static str,
         name: &'static str,
     },
+    #[error("{fmu}: variable {name:?}: {problem}")]
+    IllegalCombination {
+        fmu: &'static str,
+        name: &'static str,
+        problem: fmi_schema::CombinationError,
+    },
+    #[error("{fmu}: {} problems:{}", problems.len(), list(problems))]
+    Several {
+        fmu: &'static str,
+        problems: Vec<TableError>,
+    },
     #[error("{fmu}: two units are named {name:?} with different definitions")]
     ConflictingUnits {
         fmu: &'static str,
         name: &'static str,
     },
+}
+
+/// One problem per line, for [`TableError::Several`].
+fn list(problems: &[TableError]) -> String {
+    problems.iter().map(|p| format!("\n  {p}")).collect()
 }

@@ -1,6 +1,8 @@
 //! Checks of a variable table: the rules of FMI 2.0/3.0 and of FMPy's
-//! validation that can be decided from the table alone, so that a mistake
-//! fails a unit test naming the variable rather than an importer at run time.
+//! validation that can be decided from the table alone (among them the
+//! legal causality/variability/initial combinations), so that a mistake
+//! fails a unit test naming the variable rather than an importer at run
+//! time. Every problem is reported, not only the first.
 
 use std::collections::BTreeMap;
 
@@ -8,28 +10,45 @@ use crate::error::TableError;
 use crate::model_info::FmuDescription;
 use crate::units::Unit;
 use crate::variable::{Causality, Dependencies, Start, VarType};
+use fmi_schema::{check_combination, FmiVersion};
 
 /// Value reference of the independent variable `time`, added by the writers.
 pub const TIME_VALUE_REFERENCE: u32 = 0;
 
 impl FmuDescription {
-    /// Every rule a table must satisfy; the first violation is returned.
+    /// Every rule a table must satisfy. All problems are reported, not the
+    /// first: one is returned as itself, several as [`TableError::Several`].
     pub fn validate(&self) -> Result<(), TableError> {
+        let mut problems = self.problems();
+        match problems.len() {
+            0 => Ok(()),
+            1 => Err(problems.remove(0)),
+            _ => Err(TableError::Several {
+                fmu: self.info.model_name,
+                problems,
+            }),
+        }
+    }
+
+    /// Every violation of the rules, in table order.
+    pub fn problems(&self) -> Vec<TableError> {
         let fmu = self.info.model_name;
+        let mut problems = Vec::new();
         let mut names = BTreeMap::new();
         let mut vrs: BTreeMap<u32, &'static str> = BTreeMap::new();
         for v in &self.variables {
+            let mut report = |e: TableError| problems.push(e);
             if v.name.is_empty() || v.name.chars().any(char::is_control) || v.name == "time" {
-                return Err(TableError::BadName { fmu, name: v.name });
+                report(TableError::BadName { fmu, name: v.name });
             }
             if names.insert(v.name, ()).is_some() {
-                return Err(TableError::DuplicateName { fmu, name: v.name });
+                report(TableError::DuplicateName { fmu, name: v.name });
             }
             if v.value_reference == TIME_VALUE_REFERENCE {
-                return Err(TableError::ReservedValueReference { fmu, name: v.name });
+                report(TableError::ReservedValueReference { fmu, name: v.name });
             }
             if let Some(first) = vrs.insert(v.value_reference, v.name) {
-                return Err(TableError::DuplicateValueReference {
+                report(TableError::DuplicateValueReference {
                     fmu,
                     vr: v.value_reference,
                     first,
@@ -37,19 +56,30 @@ impl FmuDescription {
                 });
             }
             if v.description.trim().is_empty() {
-                return Err(TableError::MissingDescription { fmu, name: v.name });
+                report(TableError::MissingDescription { fmu, name: v.name });
+            }
+            // FMPy's table of legal (causality, variability, initial), the
+            // same for both standards for the causalities a table can have.
+            if let Err(problem) =
+                check_combination(FmiVersion::V3, v.causality, v.variability, v.initial)
+            {
+                report(TableError::IllegalCombination {
+                    fmu,
+                    name: v.name,
+                    problem,
+                });
             }
             let needs_start = matches!(v.causality, Causality::Input | Causality::Parameter);
             match (&v.start, needs_start) {
-                (None, true) => return Err(TableError::MissingStart { fmu, name: v.name }),
+                (None, true) => report(TableError::MissingStart { fmu, name: v.name }),
                 (Some(_), false) if v.causality == Causality::Output => {
-                    return Err(TableError::UnexpectedStart { fmu, name: v.name })
+                    report(TableError::UnexpectedStart { fmu, name: v.name })
                 }
                 _ => {}
             }
             if let Some(start) = &v.start {
                 if start.var_type() != v.var_type {
-                    return Err(TableError::StartTypeMismatch {
+                    report(TableError::StartTypeMismatch {
                         fmu,
                         name: v.name,
                         expected: v.var_type,
@@ -60,7 +90,7 @@ impl FmuDescription {
             if v.var_type != VarType::Real
                 && (v.unit.is_some() || v.min.is_some() || v.max.is_some())
             {
-                return Err(TableError::AttributeOnNonReal { fmu, name: v.name });
+                report(TableError::AttributeOnNonReal { fmu, name: v.name });
             }
             let start_real = match v.start {
                 Some(Start::Real(x)) => Some(x),
@@ -71,15 +101,14 @@ impl FmuDescription {
                 .flatten()
                 .any(|x| !x.is_finite())
             {
-                return Err(TableError::NotFinite { fmu, name: v.name });
-            }
-            if let Some(x) = start_real {
+                report(TableError::NotFinite { fmu, name: v.name });
+            } else if let Some(x) = start_real {
                 let (lo, hi) = (
                     v.min.unwrap_or(f64::NEG_INFINITY),
                     v.max.unwrap_or(f64::INFINITY),
                 );
                 if x < lo || x > hi {
-                    return Err(TableError::StartOutOfRange {
+                    report(TableError::StartOutOfRange {
                         fmu,
                         name: v.name,
                         start: x,
@@ -89,11 +118,9 @@ impl FmuDescription {
                 }
             }
             match (v.unit, v.display_unit) {
-                (None, Some(_)) => {
-                    return Err(TableError::DisplayUnitWithoutUnit { fmu, name: v.name })
-                }
+                (None, Some(_)) => report(TableError::DisplayUnitWithoutUnit { fmu, name: v.name }),
                 (Some(u), Some(d)) if !u.display_units.iter().any(|x| x.name == d) => {
-                    return Err(TableError::UnknownDisplayUnit {
+                    report(TableError::UnknownDisplayUnit {
                         fmu,
                         name: v.name,
                         display: d,
@@ -112,7 +139,7 @@ impl FmuDescription {
                             .iter()
                             .any(|w| w.value_reference == *vr && w.causality == Causality::Input);
                         if !is_input {
-                            return Err(TableError::DependencyNotInput {
+                            problems.push(TableError::DependencyNotInput {
                                 fmu,
                                 name: v.name,
                                 vr: *vr,
@@ -122,8 +149,10 @@ impl FmuDescription {
                 }
             }
         }
-        self.units()?;
-        Ok(())
+        if let Err(e) = self.units() {
+            problems.push(e);
+        }
+        problems
     }
 
     /// The units the variables use, sorted by name, each once.

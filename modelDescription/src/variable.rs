@@ -12,32 +12,22 @@ pub enum VarType {
     Boolean,
 }
 
-/// Causality. Geometry ("structural" in the FMU interface spec) is written as
+/// Causality, variability and initial, spelled as the XML spells them.
+/// Geometry ("structural" in the FMU interface spec) is written as
 /// `parameter` with `variability="fixed"` in both standards: FMI 3.0's
 /// `structuralParameter` is meant for parameters that change array sizes and
 /// may only be set in Configuration Mode, which no importer of ours uses.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum Causality {
-    Parameter,
-    Input,
-    Output,
-    Local,
-}
+pub use fmi_schema::{Causality, Initial, Variability};
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum Variability {
-    Constant,
-    Fixed,
-    Tunable,
-    Discrete,
-    Continuous,
-}
-
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum Initial {
-    Exact,
-    Approx,
-    Calculated,
+impl VarType {
+    /// The type in the shared vocabulary (its element names per standard).
+    pub fn schema(self) -> fmi_schema::VariableType {
+        match self {
+            VarType::Real => fmi_schema::VariableType::Float64,
+            VarType::Integer => fmi_schema::VariableType::Int32,
+            VarType::Boolean => fmi_schema::VariableType::Boolean,
+        }
+    }
 }
 
 /// A start value, typed like the variable.

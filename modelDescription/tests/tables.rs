@@ -194,3 +194,54 @@ fn table_mistakes_are_named() {
         "the writers refuse an invalid table"
     );
 }
+
+#[test]
+fn illegal_combinations_are_named_and_every_problem_is_reported() {
+    use model_description::{Initial, Variability};
+    // An input with initial="exact" (inputs take none), a tunable output
+    // (outputs are discrete or continuous) and a parameter without start:
+    // three problems, all reported.
+    let mut input = Variable::real("u_exact", "input with an initial")
+        .input()
+        .start_real(0.0)
+        .with_vr(60);
+    input.initial = Some(Initial::Exact);
+    let mut output = Variable::real("y_tunable", "tunable output")
+        .output()
+        .with_vr(61);
+    output.variability = Variability::Tunable;
+    let mut param = Variable::real("p", "parameter without start")
+        .tunable()
+        .with_vr(62);
+    param.start = None;
+    let mut d = table::description();
+    d.variables.extend([input, output, param]);
+    let Err(TableError::Several { problems, .. }) = d.validate() else {
+        panic!("expected several problems: {:?}", d.validate());
+    };
+    assert_eq!(problems.len(), 3, "{problems:#?}");
+    let text: Vec<String> = problems.iter().map(|p| p.to_string()).collect();
+    assert!(
+        text[0].contains("\"u_exact\"")
+            && text[0].contains("initial=\"exact\" is not allowed with causality=\"input\""),
+        "{}",
+        text[0]
+    );
+    assert!(
+        text[1].contains("\"y_tunable\"")
+            && text[1].contains("causality=\"output\" with variability=\"tunable\" is not allowed"),
+        "{}",
+        text[1]
+    );
+    assert!(matches!(
+        problems[2],
+        TableError::MissingStart { name: "p", .. }
+    ));
+    let all = d.validate().unwrap_err().to_string();
+    assert!(
+        all.contains("3 problems") && all.contains("u_exact") && all.contains("\"p\""),
+        "{all}"
+    );
+    // The unchanged table has none.
+    assert_eq!(table::description().problems(), vec![]);
+}

@@ -12,6 +12,8 @@
 
 mod fmus;
 mod package;
+#[cfg(test)]
+mod round_trip;
 mod symbols;
 
 use std::path::{Path, PathBuf};

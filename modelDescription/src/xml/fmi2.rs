@@ -5,7 +5,8 @@ use super::{
     outputs, type_attrs, unit_definitions, variable_attrs, Attrs, Out, WriteError,
 };
 use crate::model_info::FmuDescription;
-use crate::variable::{Dependencies, VarType, Variable};
+use crate::variable::{Dependencies, Variable};
+use fmi_schema::FmiVersion;
 
 /// 1-based `ScalarVariable` index of a variable.
 fn index_of(fmu: &FmuDescription, vr: u32) -> u32 {
@@ -23,11 +24,11 @@ fn dependencies(fmu: &FmuDescription, d: &Dependencies) -> String {
 
 fn scalar_variable(out: &mut Out, v: &Variable) -> Result<(), std::io::Error> {
     out.open("ScalarVariable", variable_attrs(v))?;
-    let element = match v.var_type {
-        VarType::Real => "Real",
-        VarType::Integer => "Integer",
-        VarType::Boolean => "Boolean",
-    };
+    let element = v
+        .var_type
+        .schema()
+        .element_name(FmiVersion::V2)
+        .expect("every table type exists in FMI 2.0");
     out.empty(element, type_attrs(v))?;
     out.close("ScalarVariable")
 }

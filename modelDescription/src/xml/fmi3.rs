@@ -6,18 +6,19 @@ use super::{
 };
 use crate::model_info::FmuDescription;
 use crate::validate::TIME_VALUE_REFERENCE;
-use crate::variable::{Dependencies, VarType, Variable};
+use crate::variable::{Causality, Dependencies, Variability, Variable};
+use fmi_schema::{FmiVersion, VariableType};
 
 fn dependencies(d: &Dependencies) -> String {
     dependency_list(d, |vr| vr)
 }
 
 fn variable(out: &mut Out, v: &Variable) -> Result<(), std::io::Error> {
-    let element = match v.var_type {
-        VarType::Real => "Float64",
-        VarType::Integer => "Int32",
-        VarType::Boolean => "Boolean",
-    };
+    let element = v
+        .var_type
+        .schema()
+        .element_name(FmiVersion::V3)
+        .expect("every table type exists in FMI 3.0");
     let mut attrs = variable_attrs(v);
     attrs.extend(type_attrs(v));
     out.empty(element, attrs)
@@ -66,13 +67,15 @@ pub(super) fn write(fmu: &FmuDescription) -> Result<String, WriteError> {
 
     out.open("ModelVariables", vec![])?;
     out.empty(
-        "Float64",
+        VariableType::Float64
+            .element_name(FmiVersion::V3)
+            .expect("Float64 is an FMI 3.0 type"),
         vec![
             ("name", "time".to_string()),
             ("valueReference", TIME_VALUE_REFERENCE.to_string()),
             ("description", "Simulation time".to_string()),
-            ("causality", "independent".to_string()),
-            ("variability", "continuous".to_string()),
+            ("causality", Causality::Independent.as_str().to_string()),
+            ("variability", Variability::Continuous.as_str().to_string()),
         ],
     )?;
     for v in &fmu.variables {

@@ -14,7 +14,7 @@ use quick_xml::Writer;
 
 use crate::model_info::FmuDescription;
 use crate::units::Unit;
-use crate::variable::{Causality, Dependencies, Initial, Start, Variability, Variable};
+use crate::variable::{Causality, Dependencies, Initial, Start, Variable};
 use crate::TableError;
 
 /// Errors of the writers: a table that fails validation, or (never expected
@@ -98,33 +98,6 @@ pub(crate) fn real(x: f64) -> String {
 
 pub(crate) fn boolean(b: bool) -> String {
     if b { "true" } else { "false" }.to_string()
-}
-
-pub(crate) fn causality(c: Causality) -> &'static str {
-    match c {
-        Causality::Parameter => "parameter",
-        Causality::Input => "input",
-        Causality::Output => "output",
-        Causality::Local => "local",
-    }
-}
-
-pub(crate) fn variability(v: Variability) -> &'static str {
-    match v {
-        Variability::Constant => "constant",
-        Variability::Fixed => "fixed",
-        Variability::Tunable => "tunable",
-        Variability::Discrete => "discrete",
-        Variability::Continuous => "continuous",
-    }
-}
-
-pub(crate) fn initial(i: Initial) -> &'static str {
-    match i {
-        Initial::Exact => "exact",
-        Initial::Approx => "approx",
-        Initial::Calculated => "calculated",
-    }
 }
 
 /// `UnitDefinitions`, identical in FMI 2.0 and 3.0.
@@ -219,11 +192,11 @@ pub(crate) fn variable_attrs(v: &Variable) -> Attrs<'static> {
         ("name", v.name.to_string()),
         ("valueReference", v.value_reference.to_string()),
         ("description", v.description.to_string()),
-        ("causality", causality(v.causality).to_string()),
-        ("variability", variability(v.variability).to_string()),
+        ("causality", v.causality.as_str().to_string()),
+        ("variability", v.variability.as_str().to_string()),
     ];
     if let Some(i) = v.initial {
-        attrs.push(("initial", initial(i).to_string()));
+        attrs.push(("initial", i.as_str().to_string()));
     }
     attrs
 }
