@@ -13,6 +13,7 @@
 pub mod closed_loop;
 pub mod config;
 pub mod cosim;
+pub mod parameter;
 
 use std::path::{Path, PathBuf};
 use std::time::Duration;
@@ -35,6 +36,15 @@ pub enum ExperimentError {
         value: String,
         expected: &'static str,
     },
+    #[error("parameter {name} = {value} is outside [{min}, {max}] (its FMU table's bounds)")]
+    OutOfRange {
+        name: String,
+        value: f64,
+        min: f64,
+        max: f64,
+    },
+    #[error("parameter {name} cannot be set: {reason}")]
+    NotSettable { name: String, reason: &'static str },
     #[error("plant: {0}")]
     Plant(String),
     #[error("controller: {0}")]
