@@ -391,6 +391,8 @@ pub struct Master {
     csv_inputs: Vec<(usize, usize, fmi_import::Variable)>,
     base_ticks: u64,
     names: Vec<Vec<String>>,
+    /// Outputs left out of the default recording (arrays, strings, ...).
+    unrecorded: Vec<String>,
 }
 
 impl Master {
@@ -568,26 +570,35 @@ impl Master {
                 _ => comp.in_other.push((dvar.clone(), src, c.factor, c.offset)),
             }
         }
+        let recordable = |v: &fmi_import::Variable| {
+            !v.is_array
+                && (v.var_type.is_real()
+                    || v.var_type.is_integer()
+                    || v.var_type == VarType::Boolean)
+        };
+        let mut unrecorded = Vec::new();
         let recorded: Vec<(usize, usize)> = match &opts.outputs {
             Some(list) => list.clone(),
-            None => sys
-                .components
-                .iter()
-                .enumerate()
-                .flat_map(|(ci, c)| {
-                    c.variables()
-                        .iter()
-                        .enumerate()
-                        .filter(|(_, v)| {
-                            v.causality == fmi_import::Causality::Output
-                                && !v.is_array
-                                && (v.var_type.is_real()
-                                    || v.var_type.is_integer()
-                                    || v.var_type == VarType::Boolean)
-                        })
-                        .map(move |(vi, _)| (ci, vi))
-                })
-                .collect(),
+            None => {
+                let mut all = Vec::new();
+                for (ci, c) in sys.components.iter().enumerate() {
+                    for (vi, v) in c.variables().iter().enumerate() {
+                        if v.causality != fmi_import::Causality::Output {
+                            continue;
+                        }
+                        if recordable(v) {
+                            all.push((ci, vi));
+                        } else {
+                            unrecorded.push(format!(
+                                "{} ({})",
+                                sys.column_name(ci, vi),
+                                crate::system::shape_text(v)
+                            ));
+                        }
+                    }
+                }
+                all
+            }
         };
         let mut record = Vec::new();
         let mut columns = Vec::new();
@@ -601,10 +612,20 @@ impl Master {
                 return Err(CosimError::Variable {
                     component: sys.components[ci].name.clone(),
                     variable: var.name.clone(),
-                    message: format!(
-                        "{:?} variables cannot be recorded (numbers and booleans only)",
-                        var.var_type
-                    ),
+                    message: if var.is_array {
+                        format!(
+                            "is a {}; arrays are not recorded (scalars only)",
+                            crate::system::shape_text(var)
+                        )
+                    } else if var.var_type == VarType::Clock {
+                        "is a Clock; clocked (FMI 3 scheduled and event) co-simulation is not supported"
+                            .to_string()
+                    } else {
+                        format!(
+                            "{:?} variables cannot be recorded (numbers and booleans only)",
+                            var.var_type
+                        )
+                    },
                 });
             }
             record.push(publish(ci, vi, &mut comps, &mut sig));
@@ -637,6 +658,7 @@ impl Master {
             csv_inputs,
             base_ticks,
             names,
+            unrecorded,
         })
     }
 
@@ -788,6 +810,11 @@ impl Master {
 
     pub fn columns(&self) -> &[String] {
         &self.columns
+    }
+
+    /// The outputs the default recording leaves out, each with its type.
+    pub fn unrecorded(&self) -> &[String] {
+        &self.unrecorded
     }
 
     /// Initializes and runs to the stop time, keeping every row in memory.

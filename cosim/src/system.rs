@@ -297,38 +297,62 @@ impl SystemSpec {
 
     /// Resolves `comp.var` (or a bare `var` in a single-FMU system).
     pub fn resolve(&self, qualified: &str) -> Result<(usize, usize)> {
-        let (ci, var) = if self.single_fmu
-            && self.components[0]
+        let index_in = |ci: usize, var: &str| {
+            self.components[ci]
                 .variables()
                 .iter()
-                .any(|v| v.name == qualified)
-        {
-            (0, qualified)
-        } else {
-            // Component names cannot contain '.', variable names can (FMI structured names).
-            let (comp, var) = qualified.split_once('.').ok_or_else(|| {
-                CosimError::Usage(format!(
-                    "\"{qualified}\" is not of the form component.variable"
-                ))
-            })?;
-            let ci = self.component_index(comp).ok_or_else(|| {
-                CosimError::Usage(format!(
-                    "\"{qualified}\": the system has no component \"{comp}\""
-                ))
-            })?;
-            (ci, var)
+                .position(|v| v.name == var)
         };
-        let c = &self.components[ci];
-        let vi = c
-            .variables()
-            .iter()
-            .position(|v| v.name == var)
-            .ok_or_else(|| CosimError::Variable {
+        if self.single_fmu {
+            // Bare names, as FMPy writes them; `component.variable` also works.
+            let c = &self.components[0];
+            let bare = index_in(0, qualified).or_else(|| {
+                qualified
+                    .strip_prefix(c.name.as_str())
+                    .and_then(|rest| rest.strip_prefix('.'))
+                    .and_then(|var| index_in(0, var))
+            });
+            return bare.map(|vi| (0, vi)).ok_or_else(|| CosimError::Variable {
                 component: c.name.clone(),
-                variable: var.to_string(),
+                variable: qualified.to_string(),
                 message: format!("no such variable in {}", c.model.location().display()),
-            })?;
-        Ok((ci, vi))
+            });
+        }
+        // Component and variable names may both contain '.' (FMI structured
+        // names, a component called "a.b"): every split at a '.' whose left
+        // side names a component is tried, the longest component name first.
+        let mut candidates: Vec<(usize, &str)> = qualified
+            .match_indices('.')
+            .filter_map(|(at, _)| {
+                let ci = self.component_index(&qualified[..at])?;
+                Some((ci, &qualified[at + 1..]))
+            })
+            .collect();
+        candidates.sort_by_key(|(ci, _)| std::cmp::Reverse(self.components[*ci].name.len()));
+        if let Some(found) = candidates
+            .iter()
+            .find_map(|&(ci, var)| index_in(ci, var).map(|vi| (ci, vi)))
+        {
+            return Ok(found);
+        }
+        match candidates.first() {
+            Some(&(ci, var)) => {
+                let c = &self.components[ci];
+                Err(CosimError::Variable {
+                    component: c.name.clone(),
+                    variable: var.to_string(),
+                    message: format!("no such variable in {}", c.model.location().display()),
+                })
+            }
+            None => {
+                let names: Vec<&str> = self.components.iter().map(|c| c.name.as_str()).collect();
+                Err(CosimError::Usage(format!(
+                    "\"{qualified}\": no component of the system is named by its part before a '.' \
+                     (components: {}); write component.variable",
+                    names.join(", ")
+                )))
+            }
+        }
     }
 
     /// Applies `comp.var=value` (as `--set` gives it).
@@ -341,6 +365,29 @@ impl SystemSpec {
         let (ci, vi) = self.resolve(lhs.trim())?;
         let comp = &mut self.components[ci];
         let var = &comp.variables()[vi];
+        let refuse = |message: String| CosimError::Variable {
+            component: comp.name.clone(),
+            variable: var.name.clone(),
+            message,
+        };
+        if var.is_array {
+            return Err(refuse(format!(
+                "is a {}; --set takes scalar values only",
+                shape_text(var)
+            )));
+        }
+        if matches!(var.var_type, VarType::Clock | VarType::Binary) {
+            return Err(refuse(format!(
+                "{:?} variables cannot be set from the command line",
+                var.var_type
+            )));
+        }
+        if rhs.trim_start().starts_with('[') {
+            return Err(refuse(format!(
+                "\"{rhs}\" is an array literal, the variable is a scalar {:?}",
+                var.var_type
+            )));
+        }
         let value = Value::parse(var.var_type, rhs).ok_or_else(|| CosimError::Variable {
             component: comp.name.clone(),
             variable: var.name.clone(),
@@ -479,4 +526,24 @@ fn file_stem(p: &Path) -> String {
         .and_then(|s| s.to_str())
         .unwrap_or("fmu")
         .to_string()
+}
+
+/// A variable's type and shape as a user reads it: `Float64`, `Float64[3]`,
+/// `Float64[2,2]`, `UInt64[n]` (a dimension given by the variable of value
+/// reference n shows as `vr n`).
+pub fn shape_text(v: &Variable) -> String {
+    use fmi_import::model_description::Dimension;
+    let t = format!("{:?}", v.var_type);
+    if v.dimensions.is_empty() {
+        return t;
+    }
+    let dims: Vec<String> = v
+        .dimensions
+        .iter()
+        .map(|d| match d {
+            Dimension::Fixed(n) => n.to_string(),
+            Dimension::Variable(vr) => format!("vr {vr}"),
+        })
+        .collect();
+    format!("{t}[{}] array", dims.join(","))
 }

@@ -135,3 +135,129 @@ mod libc_sig {
     pub const SIGINT: i32 = 2;
     pub const SIGTERM: i32 = 15;
 }
+
+fn run_fmu(fmu: &str, args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_harness"))
+        .arg("run")
+        .arg(common::fmu(fmu))
+        .args(["--stop-time", "0.2"])
+        .args(args)
+        .output()
+        .unwrap()
+}
+
+fn fails_with(o: &Output, needles: &[&str]) {
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(!o.status.success(), "ran: {err}");
+    for n in needles {
+        assert!(err.contains(n), "{n:?} not in: {err}");
+    }
+}
+
+#[test]
+fn single_fmu_errors_name_the_variable_and_what_is_wrong() {
+    let ft = "CShapes3";
+    fails_with(
+        &run_fmu(ft, &["--set", "nope=1"]),
+        &["variable \"nope\": no such variable in", "CShapes3.fmu"],
+    );
+    fails_with(
+        &run_fmu(ft, &["--outputs", "h,nope.x"]),
+        &["variable \"nope.x\": no such variable"],
+    );
+    fails_with(
+        &run_fmu(ft, &["--set", "y=1"]),
+        &["variable \"y\": is a Float64[3] array; --set takes scalar values only"],
+    );
+    fails_with(
+        &run_fmu(ft, &["--set", "u=[1,2,3]"]),
+        &["variable \"u\": \"[1,2,3]\" is an array literal, the variable is a scalar Float64"],
+    );
+    fails_with(
+        &run_fmu(ft, &["--set", "u=abc"]),
+        &["variable \"u\": \"abc\" is not a valid Float64 value"],
+    );
+    fails_with(
+        &run_fmu(ft, &["--outputs", "y"]),
+        &["variable \"y\": is a Float64[3] array; arrays are not recorded"],
+    );
+    fails_with(
+        &run_fmu(ft, &["--outputs", "tick"]),
+        &["variable \"tick\": is a Clock; clocked", "not supported"],
+    );
+}
+
+#[test]
+fn aliases_are_listed_and_recordable_under_every_name() {
+    let info = Command::new(env!("CARGO_BIN_EXE_harness"))
+        .arg("info")
+        .arg(common::fmu("CShapes3"))
+        .output()
+        .unwrap();
+    let text = String::from_utf8_lossy(&info.stdout);
+    assert!(
+        text.lines()
+            .any(|l| l.trim_start().starts_with("h_ft") && l.contains("(alias of h)")),
+        "{text}"
+    );
+    assert!(text.contains("Float64[2,2]"), "{text}");
+    let o = run_fmu("CShapes3", &["--outputs", "h_ft,h", "--set", "u=1.5"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let csv = String::from_utf8_lossy(&o.stdout);
+    assert_eq!(csv.lines().next(), Some("time,h_ft,h"));
+    assert_eq!(csv.lines().nth(1), Some("0,3,3"));
+    // The default recording says what it leaves out.
+    let o = run_fmu("CShapes3", &[]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "{err}");
+    assert!(
+        err.contains("not recorded (not a scalar number or boolean): y (Float64[3] array)"),
+        "{err}"
+    );
+    assert_eq!(
+        String::from_utf8_lossy(&o.stdout).lines().next(),
+        Some("time,h,h_ft")
+    );
+}
+
+#[test]
+fn ssp_errors_name_the_component_and_dotted_component_names_resolve() {
+    let dir = common::temp_dir("dotted");
+    let ssd = common::write_ssd(
+        &dir,
+        &[
+            common::Comp("a.b", "CSource2"),
+            common::Comp("a", "CFeedthrough2"),
+        ],
+        &[common::Conn("a.b", "y", "a", "real_in", 1.0, 0.0)],
+        &[],
+        0.2,
+    );
+    let run = |args: &[&str]| {
+        Command::new(env!("CARGO_BIN_EXE_harness"))
+            .arg("run")
+            .arg(&ssd)
+            .args(["--step", "0.1"])
+            .args(args)
+            .output()
+            .unwrap()
+    };
+    let o = run(&["--outputs", "a.b.y,a.real_out"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_eq!(
+        String::from_utf8_lossy(&o.stdout).lines().next(),
+        Some("time,a.b.y,a.real_out")
+    );
+    fails_with(
+        &run(&["--outputs", "a.b.nope"]),
+        &["component \"a.b\", variable \"nope\": no such variable"],
+    );
+    fails_with(
+        &run(&["--outputs", "c.y"]),
+        &["\"c.y\": no component", "components: a.b, a"],
+    );
+    fails_with(
+        &run(&["--set", "y=1"]),
+        &["\"y\": no component", "write component.variable"],
+    );
+}

@@ -138,7 +138,38 @@ fn describe(out: &mut String, model: &dyn ComponentModel) {
         "  {:<28} {:<10} {:<20} {:<11} {:<10} {:<14} {:<8} Description",
         "Name", "Type", "Causality", "Variability", "Initial", "Start", "Unit"
     );
+    // Aliases: FMI 3 <Alias> elements, FMI 2 variables sharing a value
+    // reference and type with an earlier one.
+    let mut first_of = std::collections::HashMap::new();
     for v in &md.variables {
+        let kind = (v.value_reference, v.var_type);
+        first_of.entry(kind).or_insert(v.name.as_str());
+    }
+    for v in &md.variables {
+        let of = v.alias_of.as_deref().or_else(|| {
+            first_of
+                .get(&(v.value_reference, v.var_type))
+                .copied()
+                .filter(|n| *n != v.name)
+        });
+        let alias = of.map_or(String::new(), |o| format!(" (alias of {o})"));
+        let dims: Vec<String> = v
+            .dimensions
+            .iter()
+            .map(|d| match d {
+                fmi_import::model_description::Dimension::Fixed(n) => n.to_string(),
+                fmi_import::model_description::Dimension::Variable(vr) => format!("vr{vr}"),
+            })
+            .collect();
+        let type_name = if dims.is_empty() {
+            v.var_type.xml_name(md.fmi_version).to_string()
+        } else {
+            format!(
+                "{}[{}]",
+                v.var_type.xml_name(md.fmi_version),
+                dims.join(",")
+            )
+        };
         let start = v.start.clone().unwrap_or_default();
         let start = if start.chars().count() > 14 {
             format!("{}…", start.chars().take(13).collect::<String>())
@@ -149,13 +180,13 @@ fn describe(out: &mut String, model: &dyn ComponentModel) {
             out,
             "  {:<28} {:<10} {:<20} {:<11} {:<10} {:<14} {:<8} {}",
             v.name,
-            v.var_type.xml_name(md.fmi_version),
+            type_name,
             v.causality.as_str(),
             v.variability.as_str(),
             v.initial.map(|i| i.as_str()).unwrap_or(""),
             start,
             v.unit.clone().unwrap_or_default(),
-            v.description.clone().unwrap_or_default()
+            v.description.clone().unwrap_or_default() + &alias
         );
     }
 }

@@ -129,6 +129,12 @@ pub fn run(args: Args, prog: &str) -> Result<(), Box<dyn std::error::Error>> {
     interrupt::install();
     opts.cancel = Some(&interrupt::REQUESTED);
     let master = Master::new(&sys, opts)?;
+    if !master.unrecorded().is_empty() {
+        eprintln!(
+            "{prog}: not recorded (not a scalar number or boolean): {}",
+            master.unrecorded().join(", ")
+        );
+    }
     let mut progress = Progress::new(start, stop);
     let mut sink = CsvSink::new(output.writer());
     let outcome = master.run_into(&mut sink, &mut |f| progress.update(f));
