@@ -277,6 +277,11 @@ fn paper() -> String {
 pub struct SimConfig {
     pub plant_fmu: PathBuf,
     pub leg_fmu: PathBuf,
+    /// An SSP 1.0 parameter set (`.ssv`, e.g. `harness identify`'s
+    /// identified.ssv) for the plant, applied before `plant_parameters`
+    /// (which override it).
+    #[serde(default)]
+    pub plant_parameter_set: Option<PathBuf>,
     #[serde(default)]
     pub plant_parameters: toml::Table,
     #[serde(default)]

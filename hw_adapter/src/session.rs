@@ -9,7 +9,7 @@
 use std::path::Path;
 
 use crate::backend::Backend;
-use crate::config::{Backend as BackendKind, Config, Isolation};
+use crate::config::{Backend as BackendKind, Config, Isolation, SimConfig};
 use crate::controller::Controller;
 use crate::fmu::FmuModel;
 use crate::isolation::{ControllerLink, Hosted, HostedError};
@@ -65,6 +65,35 @@ impl SessionError {
     }
 }
 
+/// The sim plant's parameters: the values of `sim.plant_parameter_set`
+/// (an SSP `.ssv`), then `sim.plant_parameters` over them.
+pub fn plant_parameters(cfg: &Config, s: &SimConfig) -> Result<toml::Table, SessionError> {
+    let mut t = toml::Table::new();
+    if let Some(p) = &s.plant_parameter_set {
+        let path = cfg.resolve(p);
+        let set = cosim::ssp::read_parameter_set(&path, "").map_err(|e| {
+            SessionError::Sim(ModelError::BadValue {
+                model: "robot".into(),
+                name: "sim.plant_parameter_set".into(),
+                reason: e.to_string(),
+            })
+        })?;
+        for prm in set {
+            let v = match prm.value {
+                cosim::ssp::ParameterValue::Real(v) => toml::Value::Float(v),
+                cosim::ssp::ParameterValue::Integer(v) => toml::Value::Integer(v),
+                cosim::ssp::ParameterValue::Boolean(v) => toml::Value::Boolean(v),
+                cosim::ssp::ParameterValue::String(v) => toml::Value::String(v),
+            };
+            t.insert(prm.name, v);
+        }
+    }
+    for (k, v) in &s.plant_parameters {
+        t.insert(k.clone(), v.clone());
+    }
+    Ok(t)
+}
+
 pub fn open_backend(cfg: &Config) -> Result<Box<dyn Backend>, SessionError> {
     let estop = EStopFile(cfg.estop.file.as_ref().map(|p| cfg.resolve(p)));
     match cfg.io.backend {
@@ -78,10 +107,11 @@ pub fn open_backend(cfg: &Config) -> Result<Box<dyn Backend>, SessionError> {
             let plant =
                 FmuModel::open(&cfg.resolve(&s.plant_fmu), "robot").map_err(SessionError::Sim)?;
             let leg = FmuModel::open(&cfg.resolve(&s.leg_fmu), "leg").map_err(SessionError::Sim)?;
+            let plant_parameters = plant_parameters(cfg, s)?;
             let sim = Sim::new(
                 Box::new(plant),
                 Box::new(leg),
-                &s.plant_parameters,
+                &plant_parameters,
                 &s.leg_parameters,
                 cfg.drives.newton_per_volt,
                 cfg.r#loop.period_s,
@@ -206,4 +236,50 @@ pub fn run(cfg: &Config, opts: &RunOptions, log: Option<&Path>) -> Result<Summar
         log,
         &mut NoHook,
     )?)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_parameter_set_goes_under_the_explicit_plant_parameters() {
+        let dir = std::env::temp_dir().join(format!("hw-adapter-ssv-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let ssv = dir.join("identified.ssv");
+        std::fs::write(
+            &ssv,
+            r#"<?xml version="1.0" encoding="UTF-8"?>
+<ssv:ParameterSet xmlns:ssv="http://ssp-standard.org/SSP1/SystemStructureParameterValues" version="1.0" name="identified">
+  <ssv:Parameters>
+    <ssv:Parameter name="actuator_coulomb1"><ssv:Real value="33.2"/></ssv:Parameter>
+    <ssv:Parameter name="actuator_damping3"><ssv:Real value="257"/></ssv:Parameter>
+  </ssv:Parameters>
+</ssv:ParameterSet>
+"#,
+        )
+        .unwrap();
+        let text = format!(
+            "[sim]\nplant_fmu = \"p.fmu\"\nleg_fmu = \"l.fmu\"\nplant_parameter_set = {:?}\n[sim.plant_parameters]\nactuator_damping3 = 100.0\n",
+            ssv.display().to_string()
+        );
+        let sim: SimConfig = toml::from_str::<toml::Table>(&text).unwrap()["sim"]
+            .clone()
+            .try_into()
+            .unwrap();
+        let cfg = Config::from_file(&Path::new(env!("CARGO_MANIFEST_DIR")).join("config/sim.toml"))
+            .unwrap();
+        let t = plant_parameters(&cfg, &sim).unwrap();
+        assert_eq!(t["actuator_coulomb1"].as_float(), Some(33.2));
+        assert_eq!(t["actuator_damping3"].as_float(), Some(100.0));
+        let bad = SimConfig {
+            plant_parameter_set: Some(dir.join("missing.ssv")),
+            ..sim
+        };
+        let e = plant_parameters(&cfg, &bad).unwrap_err().to_string();
+        assert!(
+            e.contains("sim.plant_parameter_set") && e.contains("missing.ssv"),
+            "{e}"
+        );
+    }
 }

@@ -334,6 +334,17 @@ pub fn check(cfg: &Config) -> Check {
     }
     if let Some(sim) = &cfg.sim {
         parameters("sim.plant_parameters", &sim.plant_parameters)?;
+        if sim
+            .plant_parameter_set
+            .as_ref()
+            .is_some_and(|p| p.as_os_str().is_empty())
+        {
+            return Err(Invalid::new(
+                "sim.plant_parameter_set",
+                "\"\"",
+                "must name an .ssv file",
+            ));
+        }
         parameters("sim.leg_parameters", &sim.leg_parameters)?;
         if sim.plant_fmu.as_os_str().is_empty() {
             return Err(Invalid::new("sim.plant_fmu", "\"\"", "must name a .fmu"));

@@ -29,6 +29,7 @@ const BASE: &[(&str, &str, &str)] = &[
     ("io", "backend", "\"robot\""),
     ("sim", "plant_fmu", "\"dist/fmi2/KneeRobot.fmu\""),
     ("sim", "leg_fmu", "\"dist/fmi2/PatientLeg.fmu\""),
+    ("sim", "plant_parameter_set", "\"identified.ssv\""),
     ("sim.plant_parameters", "m_platform", "5.0"),
     ("sim.leg_parameters", "m_shank", "3.0"),
     (
@@ -119,6 +120,7 @@ const BAD: &[(&str, &str, &str)] = &[
     ("io", "backend", "\"fpga\""),
     ("sim", "plant_fmu", "\"\""),
     ("sim", "leg_fmu", "\"\""),
+    ("sim", "plant_parameter_set", "\"\""),
     ("sim.plant_parameters", "m_platform", "inf"),
     ("sim.leg_parameters", "m_shank", "[1.0, 2.0]"),
     (
