@@ -24,6 +24,8 @@ pub(crate) struct Calls {
     pub(crate) fatal: bool,
     /// Initialised and not yet terminated: dropping the instance terminates it.
     pub(crate) needs_terminate: bool,
+    /// FMU states got and not yet freed: freed with the instance.
+    pub(crate) live_states: Vec<*mut c_void>,
 }
 
 impl Calls {
@@ -32,6 +34,20 @@ impl Calls {
             ctx,
             fatal: false,
             needs_terminate: false,
+            live_states: Vec::new(),
+        }
+    }
+
+    /// Frees every state still live, before the instance is freed (the
+    /// states belong to it; the standards do not free them with it).
+    pub(crate) fn free_live_states(&mut self, f: Option<StateOut>, instance: *mut c_void) {
+        let Some(f) = f else { return };
+        for state in std::mem::take(&mut self.live_states) {
+            let mut p = state;
+            // SAFETY: `state` came from this instance's GetFMUstate and was
+            // not freed (FreeFMUstate removes it from the list); the instance
+            // is alive (not yet freed, not fatal).
+            unsafe { f(instance, &mut p) };
         }
     }
 
@@ -112,6 +128,9 @@ impl Calls {
         let mut state = std::ptr::null_mut();
         let raw = unsafe { f(instance, &mut state) };
         self.check(raw, function)?;
+        if !state.is_null() {
+            self.live_states.push(state);
+        }
         Ok(state)
     }
 
@@ -141,6 +160,7 @@ impl Calls {
         let f = f.ok_or_else(|| self.unsupported(function))?;
         let mut p = state;
         let raw = unsafe { f(instance, &mut p) };
+        self.live_states.retain(|s| *s != state);
         self.check(raw, function).map(|_| ())
     }
 

@@ -391,6 +391,8 @@ impl Drop for Instance2 {
         if self.calls.fatal {
             return;
         }
+        self.calls
+            .free_live_states(self.api.free_fmu_state, self.component);
         unsafe {
             if self.calls.needs_terminate {
                 (self.api.terminate)(self.component);

@@ -475,6 +475,8 @@ impl Drop for Instance3 {
         if self.calls.fatal {
             return;
         }
+        self.calls
+            .free_live_states(self.api.free_fmu_state, self.inst);
         unsafe {
             if self.calls.needs_terminate {
                 (self.api.terminate)(self.inst);
