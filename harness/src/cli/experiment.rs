@@ -5,7 +5,7 @@
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use harness::experiment::{self, cosim, Engine, ExperimentConfig, Variant, VariantRun};
+use harness::experiment::{self, cosim, Engine, Variant, VariantRun};
 
 #[derive(clap::Args)]
 pub struct Args {
@@ -152,16 +152,13 @@ pub fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
         }
     }
     if let Engine::InProcess { reason } = &engine {
-        eprintln!("harness: NOTE: running the IN-PROCESS closed loop (plant + controller libraries), not the FMU co-simulation: {reason}");
-        let mut cfg = ExperimentConfig::paper();
-        if let Some(t) = args.stop_time {
-            cfg.stop_time = t;
-        }
-        for s in &args.sets {
-            cfg.set_from_text(s)?;
-        }
+        eprintln!("harness: NOTE: running the knee system IN PROCESS (the FMUs' models linked into harness, the SSP's wiring, the same master), not loading the FMUs: {reason}");
         for &v in &variants {
-            runs.push(experiment::run_variant_in_process(&cfg, v)?);
+            runs.push(cosim::run_variant_in_process(
+                v,
+                &args.sets,
+                args.stop_time,
+            )?);
         }
     }
     let written = experiment::write_outputs(
@@ -193,7 +190,9 @@ pub fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
         );
     }
     if let Engine::InProcess { .. } = engine {
-        println!("(in-process closed loop, not the FMU co-simulation; see report.md)");
+        println!(
+            "(in-process: the FMUs' models linked into harness, not loaded as FMUs; see report.md)"
+        );
     }
     println!("report: {}", written.markdown.display());
     println!("        {}", written.json.display());

@@ -1,5 +1,8 @@
-//! The experiment as a co-simulation of `dist/systems/knee_rotation.ssp`
-//! through the harness's master: multi-rate (the controller at its sample
+//! The experiment as a co-simulation of the knee-rotation system through
+//! the `cosim` master, either `dist/systems/knee_rotation.ssp` (the FMUs)
+//! or the same system with the FMUs' models in process
+//! ([`knee_system::in_process_system`], the same numbers bit for bit):
+//! multi-rate (the controller at its sample
 //! time, plant and leg at the base step, as the SSP's annotation says) and
 //! Gauss-Seidel, so each controller cycle reads the sensors at its instant
 //! and its command drives the robot over the same cycle, as on the real
@@ -22,14 +25,40 @@ pub fn run_variant(
     sets: &[String],
     stop_time: Option<f64>,
 ) -> Result<VariantRun, ExperimentError> {
+    let sys = SystemSpec::open(ssp).map_err(|e| ExperimentError::Cosim(e.to_string()))?;
+    let source = format!("{} ({})", ssp.display(), variant.label());
+    run_system(sys, &source, variant, sets, stop_time)
+}
+
+/// The same run with the system's three models in process (no FMU loaded).
+pub fn run_variant_in_process(
+    variant: Variant,
+    sets: &[String],
+    stop_time: Option<f64>,
+) -> Result<VariantRun, ExperimentError> {
+    let sys =
+        knee_system::in_process_system().map_err(|e| ExperimentError::Cosim(e.to_string()))?;
+    let source = format!("knee_rotation in process ({})", variant.label());
+    run_system(sys, &source, variant, sets, stop_time)
+}
+
+/// Runs `sys` (the knee-rotation wiring, whatever its components are) with
+/// `variant` and `sets`; `source` names the run in its report.
+pub fn run_system(
+    mut sys: SystemSpec,
+    source: &str,
+    variant: Variant,
+    sets: &[String],
+    stop_time: Option<f64>,
+) -> Result<VariantRun, ExperimentError> {
     let err = |e: cosim::CosimError| ExperimentError::Cosim(e.to_string());
-    let mut sys = SystemSpec::open(ssp).map_err(err)?;
     for s in variant.sets() {
         sys.set_from_text(s).map_err(err)?;
     }
     for s in sets {
         for s in expand(&sys, s)? {
-            sys.set_from_text(&s).map_err(err)?;
+            sys.set_from_text(&s)
+                .map_err(|e| ExperimentError::Cosim(format!("--set {s}: {e}")))?;
         }
     }
     let mut opts = RunOptions::for_system(&sys);
@@ -56,9 +85,9 @@ pub fn run_variant(
         .collect();
     opts.outputs = Some(recorded);
     // One row per controller cycle: the controller's step in base steps.
-    let ctl = sys.component_index("controller").ok_or_else(|| {
-        ExperimentError::Cosim(format!("{}: no component \"controller\"", ssp.display()))
-    })?;
+    let ctl = sys
+        .component_index("controller")
+        .ok_or_else(|| ExperimentError::Cosim(format!("{source}: no component \"controller\"")))?;
     let ctl_step = opts
         .component_steps
         .iter()
@@ -85,7 +114,7 @@ pub fn run_variant(
     let rep = report::analyse(
         &table,
         variant.label(),
-        &format!("{} ({})", ssp.display(), variant.label()),
+        source,
         &robot,
         &Criteria::default(),
     )?;
@@ -102,7 +131,11 @@ pub fn run_variant(
 /// `robot.actuator_coulomb1..4` = S times their start values; anything else as given.
 fn expand(sys: &SystemSpec, assignment: &str) -> Result<Vec<String>, ExperimentError> {
     let Some((lhs, rhs)) = assignment.split_once('=') else {
-        return Ok(vec![assignment.to_string()]);
+        return Err(ExperimentError::BadValue {
+            name: assignment.to_string(),
+            value: String::new(),
+            expected: "comp.var=value",
+        });
     };
     if lhs.trim() != "robot.coulomb_scale" {
         return Ok(vec![assignment.to_string()]);

@@ -124,7 +124,10 @@ pub struct VariantRun {
 }
 
 /// Runs one variant in process and analyses it.
-pub fn run_variant_in_process(
+/// The sweep's in-process closed loop of `base` with `variant` (see
+/// [`closed_loop`]); `harness experiment --engine in-process` runs
+/// [`cosim::run_variant_in_process`] instead, the SSP's wiring in process.
+pub fn run_closed_loop_variant(
     base: &ExperimentConfig,
     variant: Variant,
 ) -> Result<VariantRun, ExperimentError> {
@@ -181,7 +184,7 @@ pub fn write_outputs(
         Engine::InProcess { reason } => (
             json!({"engine": "in-process", "reason": reason}),
             vec![
-                format!("**In-process closed loop** (`harness::experiment::closed_loop`: `plant::KneeRobot` + `plant::PatientLeg` + `controller::Controller`, controller every t_s = 10 ms, plant every 1 ms), not the FMU co-simulation: {reason}."),
+                format!("**In process**: the SSP's system (`knee_system::in_process_system`) with the AdmittanceController, KneeRobot and PatientLeg models linked into harness instead of loaded as FMUs, through the same multi-rate Gauss-Seidel master (its numbers equal the FMU co-simulation's bit for bit): {reason}."),
             ],
         ),
     };
