@@ -6,7 +6,8 @@
 # consumable resource, no cgroups), all state, spool, logs and pid files in
 # KNEE_SLURM_DIR (default /tmp/knee-slurm), daemons started without systemd,
 # bound to the loopback address. Idempotent: a cluster already up with the
-# same configuration is reused; otherwise its daemons are restarted.
+# same configuration is reused; otherwise its daemons are restarted, with an
+# empty queue.
 # Waits (bounded) until the node is idle, then prints the line to source:
 #     export SLURM_CONF=$KNEE_SLURM_DIR/slurm.conf
 # Needs root (it installs packages and runs slurmd, which starts jobs as
@@ -168,10 +169,9 @@ stop "$DIR/run/slurmctld.pid" slurmctld
 printf '%s\n' "$new_conf" >"$CONF"
 chmod 0644 "$CONF"
 say "starting slurmctld and slurmd ($CPUS CPUs, state in $DIR)"
-# A restarted controller keeps its jobs; a changed configuration starts clean.
-ctld_args=()
-[ $conf_changed = 1 ] && ctld_args+=(-c)
-slurmctld -f "$CONF" "${ctld_args[@]}" </dev/null || die "slurmctld did not start"
+# A (re)started cluster begins with an empty queue (-c): jobs recorded by a
+# controller that died with its node daemon cannot be finished anyway.
+slurmctld -f "$CONF" -c </dev/null || die "slurmctld did not start"
 slurmd -f "$CONF" </dev/null || die "slurmd did not start"
 
 deadline=$((SECONDS + WAIT_S))
