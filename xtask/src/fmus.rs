@@ -4,6 +4,7 @@
 //! `FMI2.xml` / `FMI3.xml` the table generates. A test checks that every
 //! folder with an `FMI2.xml` is listed here and every entry has one.
 
+use fmu_export::reference::{Recording, ReferenceError};
 use model_description::FmuDescription;
 
 /// How the FMU's shared library is built: a cdylib example of a package,
@@ -21,6 +22,9 @@ pub struct Fmu {
     pub folder: &'static str,
     pub build: Build,
     pub description: fn() -> FmuDescription,
+    /// The reference output: its file in the folder and the scenario that
+    /// writes it (the FMU crate's `reference` module).
+    pub reference: Option<(&'static str, fn() -> Result<Recording, ReferenceError>)>,
 }
 
 impl Fmu {
@@ -38,6 +42,10 @@ pub const FMUS: &[Fmu] = &[
             example: "admittance_controller_fmu",
         },
         description: admittance_controller_table::description,
+        reference: Some((
+            admittance_controller::reference::FILE,
+            admittance_controller::reference::run,
+        )),
     },
     Fmu {
         folder: "fmu/knee_robot",
@@ -46,6 +54,7 @@ pub const FMUS: &[Fmu] = &[
             example: "knee_robot_fmu",
         },
         description: knee_robot_table::description,
+        reference: Some((knee_robot::reference::FILE, knee_robot::reference::run)),
     },
     Fmu {
         folder: "fmu/patient_leg",
@@ -54,6 +63,7 @@ pub const FMUS: &[Fmu] = &[
             example: "patient_leg_fmu",
         },
         description: patient_leg_table::description,
+        reference: Some((patient_leg::reference::FILE, patient_leg::reference::run)),
     },
     // The export layer's own test model.
     Fmu {
@@ -63,5 +73,7 @@ pub const FMUS: &[Fmu] = &[
             example: "sampled_lag",
         },
         description: fmu_export::sampled_lag::table::description,
+        // The layer's tests check its behaviour call by call.
+        reference: None,
     },
 ];

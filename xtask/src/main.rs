@@ -2,7 +2,9 @@
 //!
 //! - `gen-md` writes each FMU folder's `FMI2.xml` and `FMI3.xml` (the
 //!   modelDescription.xml of either standard) from its variable table.
-//! - `check-md` fails if a committed file differs from the generated one.
+//!   It also runs each FMU's reference scenario and writes its
+//!   `reference/NAME.csv` (which the FMU crate's test reproduces).
+//! - `check-md` fails if a committed modelDescription differs from the generated one.
 //! - `dist` checks the committed files, builds every FMU's cdylib in release
 //!   mode, checks its exported FMI symbols, and writes
 //!   `dist/fmi2/NAME.fmu` (`binaries/linux64/NAME.so`) and
@@ -68,6 +70,8 @@ pub enum TaskError {
         system: &'static str,
         message: String,
     },
+    #[error("{fmu}: the reference scenario failed: {message}")]
+    Reference { fmu: &'static str, message: String },
     #[error("usage: cargo xtask dist | gen-md | check-md")]
     Usage,
 }
@@ -118,6 +122,19 @@ fn gen_md(root: &Path) -> Result<(), TaskError> {
             let dir = path.parent().expect("has a parent");
             std::fs::create_dir_all(dir).map_err(io_err(dir))?;
             std::fs::write(&path, xml).map_err(io_err(&path))?;
+            println!("wrote {}", path.display());
+        }
+        if let Some((file, run)) = fmu.reference {
+            let path = root.join(fmu.folder).join(file);
+            let csv = run()
+                .map_err(|e| TaskError::Reference {
+                    fmu: fmu.name(),
+                    message: e.to_string(),
+                })?
+                .to_csv();
+            let dir = path.parent().expect("has a parent");
+            std::fs::create_dir_all(dir).map_err(io_err(dir))?;
+            std::fs::write(&path, csv).map_err(io_err(&path))?;
             println!("wrote {}", path.display());
         }
     }

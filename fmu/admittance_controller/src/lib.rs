@@ -6,6 +6,7 @@
 //! short one: the outputs hold). A cycle samples the inputs as set before
 //! the step, so outputs have no direct feedthrough (`dependencies=""`).
 
+pub mod reference;
 pub use admittance_controller_table as table;
 
 use crate::table as t;

@@ -19,6 +19,7 @@ mod in_process;
 mod instance;
 mod lifecycle;
 mod logging;
+pub mod reference;
 mod registry;
 pub mod sample_clock;
 pub mod sampled_lag;

@@ -5,6 +5,7 @@
 //! over `[t, t + h)`, integrates with the internal step, and writes the
 //! outputs at `t + h`; no output depends on an input of the same instant.
 
+pub mod reference;
 pub use knee_robot_table as table;
 
 use crate::table as t;

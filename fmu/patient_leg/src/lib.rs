@@ -7,6 +7,7 @@
 //! co-simulation with a 1 ms step, the passive forces lag the pose by one
 //! step; with the default leg that is far inside its time constants).
 
+pub mod reference;
 pub use patient_leg_table as table;
 
 use crate::table as t;
