@@ -16,6 +16,9 @@ pub struct Build {
     pub example: &'static str,
 }
 
+/// Runs an FMU's reference scenario.
+pub type Scenario = fn() -> Result<Recording, ReferenceError>;
+
 #[derive(Debug, Clone, Copy)]
 pub struct Fmu {
     /// The FMU's folder, relative to the workspace root.
@@ -24,7 +27,7 @@ pub struct Fmu {
     pub description: fn() -> FmuDescription,
     /// The reference output: its file in the folder and the scenario that
     /// writes it (the FMU crate's `reference` module).
-    pub reference: Option<(&'static str, fn() -> Result<Recording, ReferenceError>)>,
+    pub reference: Option<(&'static str, Scenario)>,
 }
 
 impl Fmu {
