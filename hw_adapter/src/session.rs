@@ -149,7 +149,14 @@ pub fn open_controller(
     host: Option<&Path>,
 ) -> Result<Box<dyn ControllerLink>, SessionError> {
     let link: Box<dyn ControllerLink> = match cfg.controller.isolation {
-        Isolation::InProcess => Box::new(open_controller_in_process(cfg)?),
+        Isolation::InProcess => {
+            eprintln!(
+                "hw_adapter: warning: controller.isolation = \"in_process\" is unsafe: a crash of \
+                 the FMU ends the adapter, a hang stops the loop (only the watchdog process then \
+                 zeroes the drives)"
+            );
+            Box::new(open_controller_in_process(cfg)?)
+        }
         Isolation::Process => {
             let exe = host.ok_or(SessionError::NoHostExecutable)?;
             Box::new(Hosted::spawn(cfg, exe)?)
@@ -279,6 +286,61 @@ mod tests {
         let e = plant_parameters(&cfg, &bad).unwrap_err().to_string();
         assert!(
             e.contains("sim.plant_parameter_set") && e.contains("missing.ssv"),
+            "{e}"
+        );
+    }
+
+    fn sim() -> Config {
+        Config::from_file(
+            &std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("config/sim.toml"),
+        )
+        .unwrap()
+    }
+
+    /// The controller's parameters as the loop sees them after opening it.
+    fn check(pairs: &[(&str, f64)]) -> Result<(), String> {
+        let cols: Vec<String> = pairs
+            .iter()
+            .map(|(n, _)| format!("controller.{n}"))
+            .collect();
+        let vals: Vec<f64> = pairs.iter().map(|(_, v)| *v).collect();
+        check_controller(&sim(), &cols, &vals)
+    }
+
+    #[test]
+    fn the_controller_must_agree_with_the_configuration() {
+        let good = [
+            ("t_s", 0.01),
+            ("Kp1", 27394.2),
+            ("Kd4", 17927.45),
+            ("forcePerVolt4", 246.6779),
+            ("u_max", 9.5),
+        ];
+        assert_eq!(check(&good), Ok(()));
+        // A controller without these parameters is not checked.
+        assert_eq!(check(&[("avoidance", 1.0)]), Ok(()));
+        let bad = |name: &str, v: f64| {
+            let mut p = good.to_vec();
+            p.iter_mut().find(|(n, _)| *n == name).unwrap().1 = v;
+            check(&p).unwrap_err()
+        };
+        let e = bad("t_s", 0.02);
+        assert!(
+            e.contains("t_s = 0.02 s differs from loop.period_s = 0.01"),
+            "{e}"
+        );
+        let e = bad("Kp1", -27394.2);
+        assert!(
+            e.contains("Kp1 = -27394.2 has not the sign of safety.hold_kp[0]"),
+            "{e}"
+        );
+        let e = bad("Kd4", f64::NAN);
+        assert!(e.contains("Kd4 = NaN"), "{e}");
+        let e = bad("forcePerVolt4", 200.0);
+        assert!(e.contains("drives.newton_per_volt[3] = 246.6779"), "{e}");
+        let e = bad("u_max", 10.0);
+        assert!(
+            e.contains("u_max = 10 V exceeds safety.voltage_limit = 9.51"),
             "{e}"
         );
     }

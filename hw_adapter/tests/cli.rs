@@ -44,14 +44,15 @@ fn config(dir: &Path, library: &str, natnet: u16, netft: u16, fmu: &Path) -> Pat
                 "fifo_priority" => "fifo_priority = 0".into(),
                 "lock_memory" => "lock_memory = false".into(),
                 "home_m" => "home_m = [0.756637, 0.801115, 0.795299, 0.75]".into(),
+                // The shared test VM stalls a loop for tens of milliseconds at
+                // times; the shipped 50 ms would then (rightly) zero the drives.
+                "timeout_s" => "timeout_s = 0.1".into(),
+                "step_deadline_s" => "step_deadline_s = 0.05".into(),
                 _ => l.to_string(),
             }
         })
         .collect::<Vec<_>>()
-        .join("\n")
-        // The shared test VM stalls a loop for tens of milliseconds at times;
-        // the shipped 50 ms would then (rightly) zero the drives.
-        + "\n[watchdog]\ntimeout_s = 0.1\n";
+        .join("\n");
     let p = dir.join(format!("cli-{natnet}.toml"));
     std::fs::write(&p, text).unwrap();
     p

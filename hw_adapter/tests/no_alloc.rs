@@ -1,6 +1,7 @@
 //! The loop does not allocate once running: 100 cycles on the robot backend
 //! (loopback NatNet and RDT, stand-in cards, a Rust controller double, CSV
-//! log on) are counted by a global allocator that counts the loop thread only.
+//! log on; and the real controller FMU out of process) are counted by a
+//! global allocator that counts the loop thread only.
 
 mod common;
 
@@ -47,6 +48,53 @@ fn the_running_loop_does_not_allocate() {
     let s = runner::run(&cfg, &mut backend, &mut ctl, &opts, Some(&log), &mut window).unwrap();
     assert!(s.faults.is_empty(), "{:?}", s.fault_details);
     assert_eq!(s.log_rows_dropped, 0);
+    assert_eq!(
+        window.allocations,
+        Some(0),
+        "allocations in 100 running cycles"
+    );
+}
+
+/// The same with the real controller FMU out of process: the loop's side
+/// of the shared-memory exchange allocates nothing either.
+#[test]
+fn the_running_loop_does_not_allocate_with_the_controller_out_of_process() {
+    let fmu = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../dist/fmi2/AdmittanceController.fmu");
+    assert!(
+        fmu.exists(),
+        "{} is needed (run `cargo xtask dist`)",
+        fmu.display()
+    );
+    let _g = daq_lock();
+    let (_rig, cfg, mut backend) = loopback_robot(RigOptions::default());
+    // The host process reads the configuration file: point it at the FMU.
+    let text = std::fs::read_to_string(&cfg.source).unwrap().replace(
+        "fmu = \"unused-by-these-tests.fmu\"",
+        &format!("fmu = \"{}\"", fmu.display()),
+    );
+    let path = scratch(&format!("noalloc-hosted-{}.toml", free_udp_port()));
+    std::fs::write(&path, text).unwrap();
+    let cfg = hw_adapter::config::Config::from_file(&path).unwrap();
+    let mut ctl = hw_adapter::isolation::Hosted::spawn(
+        &cfg,
+        std::path::Path::new(env!("CARGO_BIN_EXE_hw_adapter")),
+    )
+    .unwrap();
+    let log = scratch(&format!("noalloc-hosted-{}.csv", free_udp_port()));
+    let mut window = Window::default();
+    let s = runner::run(
+        &cfg,
+        &mut backend,
+        &mut ctl,
+        &run_for(1.3),
+        Some(&log),
+        &mut window,
+    )
+    .unwrap();
+    assert!(s.faults.is_empty(), "{:?}", s.fault_details);
+    assert_eq!(s.controller_isolation, "process");
+    assert!(s.exchange.as_ref().is_some_and(|x| x.exchanges >= 120));
     assert_eq!(
         window.allocations,
         Some(0),
