@@ -262,9 +262,6 @@ pub fn run(
         let deadline = start + slot * period_ns;
         clock::sleep_until(deadline, || signals::stop_signal().is_some());
         let wake = clock::now_ns();
-        if let Some(w) = &watchdog {
-            w.beat();
-        }
         let latency = wake - deadline;
         let t = step as f64 * period;
 
@@ -342,6 +339,11 @@ pub fn run(
                     last_written = volts;
                 }
             }
+        }
+        // The heartbeat says "the drives were written this cycle": the
+        // watchdog's silence starts after the first write.
+        if let Some(w) = &watchdog {
+            w.beat();
         }
         let end = clock::now_ns();
         let cycle_ns = end - wake;

@@ -392,6 +392,22 @@ pub fn check(cfg: &Config) -> Check {
             }
         }
         reals("daqnavi.home_m", &d.home_m, positive(2.0, "m"))?;
+        // The counters are reset at the homing position: the first reading
+        // is home_m, and outside the joint range it would latch joint_range
+        // in the first cycle, for good.
+        for i in 0..4 {
+            let (lo, hi) = (s.q_min[i], s.q_max[i]);
+            if !(lo..=hi).contains(&d.home_m[i]) {
+                return Err(Invalid::new(
+                    format!("daqnavi.home_m[{i}]"),
+                    d.home_m[i],
+                    format!(
+                        "must lie within safety.q_min[{i}] = {lo} and safety.q_max[{i}] = {hi} m \
+                         (the first reading is the homing position)"
+                    ),
+                ));
+            }
+        }
     }
 
     if let Some(n) = &cfg.natnet {

@@ -93,7 +93,7 @@ impl Watchdog {
         unsafe { &*self.page }
     }
 
-    /// One heartbeat (call once per cycle).
+    /// One heartbeat (call once per cycle, after the drives are written).
     pub fn beat(&self) {
         self.page().heartbeat.fetch_add(1, Ordering::Release);
     }
@@ -149,8 +149,8 @@ fn sleep_ns(ns: i64) {
 }
 
 fn watch(page: &Page, parent: libc::pid_t, timeout_ns: i64, zero: &mut dyn FnMut() -> bool) {
-    // The silence is timed from the first heartbeat: before it the loop has
-    // written nothing but the 0 V of opening the card.
+    // The silence is timed from the first heartbeat, which follows the
+    // loop's first write: before it the card holds the 0 V of its open.
     let mut last_beat = page.heartbeat.load(Ordering::Acquire);
     let mut last_change: Option<i64> = None;
     let mut tripped = false;

@@ -165,6 +165,7 @@ const BAD: &[(&str, &str, &str)] = &[
     ("daqnavi", "ao_channels", "[0, 1, 2, 200]"),
     ("daqnavi", "metres_per_count", "[2e-5, 0.0, 2e-5, 2.325e-6]"),
     ("daqnavi", "home_m", "[0.6537, 0.6474, 0.6502, -0.549]"),
+    ("daqnavi", "home_m", "[0.6437, 0.6474, 0.6502, 0.549]"),
     ("natnet", "server", "\"motive-pc\""),
     ("natnet", "command_port", "0"),
     ("natnet", "data_port", "70000"),

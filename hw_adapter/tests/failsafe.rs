@@ -703,6 +703,8 @@ fn sigkill_of_the_adapter_leaves_the_drives_at_zero_from_the_watchdog() {
         host_processes_of(&cfg).is_empty(),
         "the controller host died with the adapter"
     );
+    // The summary written at the start says the run never ended cleanly.
+    assert_eq!(run.summary()["stop_reason"], "running");
     // The log kept its rows up to the last flush (at most 0.5 s old).
     let text = std::fs::read_to_string(&run.log).unwrap();
     let rows = text.lines().skip(1).filter(|l| !l.is_empty()).count();

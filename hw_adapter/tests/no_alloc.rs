@@ -71,7 +71,8 @@ fn the_running_loop_does_not_allocate_with_the_controller_out_of_process() {
     // The host process reads the configuration file: point it at the FMU.
     let text = std::fs::read_to_string(&cfg.source).unwrap().replace(
         "fmu = \"unused-by-these-tests.fmu\"",
-        &format!("fmu = \"{}\"", fmu.display()),
+        // The shared test VM stalls processes for milliseconds at times.
+        &format!("fmu = \"{}\"\nstep_deadline_s = 0.05", fmu.display()),
     );
     let path = scratch(&format!("noalloc-hosted-{}.toml", free_udp_port()));
     std::fs::write(&path, text).unwrap();
