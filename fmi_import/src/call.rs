@@ -112,6 +112,7 @@ impl Calls {
         if ends_run {
             self.needs_terminate = false;
         }
+        // SAFETY: `f` is this API's function of the binary that created `instance`, which is live; out pointers are locals.
         let raw = unsafe { f(instance) };
         self.check(raw, function).map(|_| ())
     }
@@ -126,6 +127,7 @@ impl Calls {
         self.ensure_alive(function)?;
         let f = f.ok_or_else(|| self.unsupported(function))?;
         let mut state = std::ptr::null_mut();
+        // SAFETY: `f` is this API's function of the binary that created `instance`, which is live; out pointers are locals.
         let raw = unsafe { f(instance, &mut state) };
         self.check(raw, function)?;
         if !state.is_null() {
@@ -144,6 +146,7 @@ impl Calls {
     ) -> Result<()> {
         self.ensure_alive(function)?;
         let f = f.ok_or_else(|| self.unsupported(function))?;
+        // SAFETY: `f` is this API's function of the binary that created `instance`, which is live; out pointers are locals.
         let raw = unsafe { f(instance, state) };
         self.check(raw, function).map(|_| ())
     }
@@ -159,6 +162,7 @@ impl Calls {
         self.ensure_alive(function)?;
         let f = f.ok_or_else(|| self.unsupported(function))?;
         let mut p = state;
+        // SAFETY: `f` is this API's function of the binary that created `instance`, which is live; out pointers are locals.
         let raw = unsafe { f(instance, &mut p) };
         self.live_states.retain(|s| *s != state);
         self.check(raw, function).map(|_| ())
@@ -201,6 +205,7 @@ pub(crate) fn c_string(
 /// Each pointer is null or a NUL-terminated string.
 pub(crate) unsafe fn owned_strings(ptrs: Vec<*const c_char>) -> Vec<String> {
     ptrs.into_iter()
+        // SAFETY: the caller's contract: each pointer is null or NUL-terminated.
         .map(|p| unsafe { c_text(p) }.into_owned())
         .collect()
 }

@@ -161,6 +161,7 @@ impl Instance2 {
         let Some(f) = self.api.set_debug_logging else {
             return Ok(());
         };
+        // SAFETY: a live instance of this binary and arguments valid for the call: slices with their lengths, NUL-terminated strings, out pointers to locals.
         let raw = unsafe { f(self.component, on as fmi2Boolean, 0, std::ptr::null()) };
         self.calls.check(raw, "fmi2SetDebugLogging").map(|_| ())
     }
@@ -172,6 +173,7 @@ impl Instance2 {
         stop: Option<f64>,
     ) -> Result<()> {
         self.calls.ensure_alive("fmi2SetupExperiment")?;
+        // SAFETY: a live instance of this binary and arguments valid for the call: slices with their lengths, NUL-terminated strings, out pointers to locals.
         let raw = unsafe {
             (self.api.setup_experiment)(
                 self.component,
@@ -187,6 +189,7 @@ impl Instance2 {
 
     pub fn enter_initialization_mode(&mut self) -> Result<()> {
         self.calls.ensure_alive("fmi2EnterInitializationMode")?;
+        // SAFETY: a live instance of this binary and arguments valid for the call: slices with their lengths, NUL-terminated strings, out pointers to locals.
         let raw = unsafe { (self.api.enter_initialization_mode)(self.component) };
         self.calls.needs_terminate = true;
         self.calls
@@ -230,6 +233,7 @@ impl Instance2 {
     ) -> Result<()> {
         self.same_len(function, vrs.len(), values.len())?;
         self.calls.ensure_alive(function)?;
+        // SAFETY: a live instance of this binary and arguments valid for the call: slices with their lengths, NUL-terminated strings, out pointers to locals.
         let raw = unsafe { f(self.component, vrs.as_ptr(), vrs.len(), values.as_mut_ptr()) };
         self.calls.check(raw, function).map(|_| ())
     }
@@ -244,6 +248,7 @@ impl Instance2 {
     ) -> Result<()> {
         self.same_len(function, vrs.len(), values.len())?;
         self.calls.ensure_alive(function)?;
+        // SAFETY: a live instance of this binary and arguments valid for the call: slices with their lengths, NUL-terminated strings, out pointers to locals.
         let raw = unsafe { f(self.component, vrs.as_ptr(), vrs.len(), values.as_ptr()) };
         self.calls.check(raw, function).map(|_| ())
     }
@@ -271,6 +276,7 @@ impl Instance2 {
         // so that exchanging booleans allocates nothing.
         let mut raw_values = [0 as fmi2Boolean; BOOL_CHUNK];
         for (vr, out) in vrs.chunks(BOOL_CHUNK).zip(values.chunks_mut(BOOL_CHUNK)) {
+            // SAFETY: a live instance of this binary and arguments valid for the call: slices with their lengths, NUL-terminated strings, out pointers to locals.
             let raw = unsafe {
                 (self.api.get_boolean)(
                     self.component,
@@ -295,6 +301,7 @@ impl Instance2 {
             for (r, v) in raw_values.iter_mut().zip(inp) {
                 *r = fmi2Boolean::from(*v);
             }
+            // SAFETY: a live instance of this binary and arguments valid for the call: slices with their lengths, NUL-terminated strings, out pointers to locals.
             let raw = unsafe {
                 (self.api.set_boolean)(self.component, vr.as_ptr(), vr.len(), raw_values.as_ptr())
             };
@@ -306,10 +313,12 @@ impl Instance2 {
     pub fn get_string(&mut self, vrs: &[u32]) -> Result<Vec<String>> {
         self.calls.ensure_alive("fmi2GetString")?;
         let mut ptrs = vec![std::ptr::null::<c_char>(); vrs.len()];
+        // SAFETY: a live instance of this binary and arguments valid for the call: slices with their lengths, NUL-terminated strings, out pointers to locals.
         let raw = unsafe {
             (self.api.get_string)(self.component, vrs.as_ptr(), vrs.len(), ptrs.as_mut_ptr())
         };
         self.calls.check(raw, "fmi2GetString")?;
+        // SAFETY: the FMU returned NUL-terminated strings (or null) that it owns until its next call; they are copied now.
         Ok(unsafe { owned_strings(ptrs) })
     }
 
@@ -319,6 +328,7 @@ impl Instance2 {
         let ptrs = self
             .calls
             .c_strings("fmi2SetString", &mut self.strings, values)?;
+        // SAFETY: a live instance of this binary and arguments valid for the call: slices with their lengths, NUL-terminated strings, out pointers to locals.
         let raw = unsafe {
             (self.api.set_string)(self.component, vrs.as_ptr(), vrs.len(), ptrs.as_ptr())
         };
@@ -330,15 +340,18 @@ impl Instance2 {
     pub fn do_step(&mut self, t: f64, h: f64, no_set_prior_state: bool) -> Result<DoStepOutcome> {
         self.calls.ensure_alive("fmi2DoStep")?;
         let raw =
+            // SAFETY: a live instance of this binary and arguments valid for the call: slices with their lengths, NUL-terminated strings, out pointers to locals.
             unsafe { (self.api.do_step)(self.component, t, h, no_set_prior_state as fmi2Boolean) };
         let status = Status::from_raw(raw);
         if status == Status::Discard {
             let mut terminated: fmi2Boolean = fmi2False;
             if let Some(f) = self.api.get_boolean_status {
+                // SAFETY: a live instance of this binary and arguments valid for the call: slices with their lengths, NUL-terminated strings, out pointers to locals.
                 unsafe { f(self.component, fmi2Terminated, &mut terminated) };
             }
             let mut last = f64::NAN;
             if let Some(f) = self.api.get_real_status {
+                // SAFETY: a live instance of this binary and arguments valid for the call: slices with their lengths, NUL-terminated strings, out pointers to locals.
                 if Status::from_raw(unsafe { f(self.component, fmi2LastSuccessfulTime, &mut last) })
                     != Status::Ok
                 {
@@ -393,6 +406,7 @@ impl Drop for Instance2 {
         }
         self.calls
             .free_live_states(self.api.free_fmu_state, self.component);
+        // SAFETY: the instance is live (nothing is called after a fatal status) and is freed once, here.
         unsafe {
             if self.calls.needs_terminate {
                 (self.api.terminate)(self.component);

@@ -180,6 +180,7 @@ impl Instance3 {
         self.calls.ensure_alive(function)?;
         let f = f.ok_or_else(|| self.calls.unsupported(function))?;
         let (n, nv) = (vrs.len(), values.len());
+        // SAFETY: a live instance of this binary and arguments valid for the call: slices with their lengths, NUL-terminated strings, out pointers to locals.
         let raw = unsafe { f(self.inst, vrs.as_ptr(), n, values.as_mut_ptr(), nv) };
         self.calls.check(raw, function).map(|_| ())
     }
@@ -195,6 +196,7 @@ impl Instance3 {
         self.calls.ensure_alive(function)?;
         let f = f.ok_or_else(|| self.calls.unsupported(function))?;
         let (n, nv) = (vrs.len(), values.len());
+        // SAFETY: a live instance of this binary and arguments valid for the call: slices with their lengths, NUL-terminated strings, out pointers to locals.
         let raw = unsafe { f(self.inst, vrs.as_ptr(), n, values.as_ptr(), nv) };
         self.calls.check(raw, function).map(|_| ())
     }
@@ -204,6 +206,7 @@ impl Instance3 {
         let Some(f) = self.api.set_debug_logging else {
             return Ok(());
         };
+        // SAFETY: a live instance of this binary and arguments valid for the call: slices with their lengths, NUL-terminated strings, out pointers to locals.
         let raw = unsafe { f(self.inst, on, 0, std::ptr::null()) };
         self.calls.check(raw, "fmi3SetDebugLogging").map(|_| ())
     }
@@ -215,6 +218,7 @@ impl Instance3 {
         stop: Option<f64>,
     ) -> Result<()> {
         self.calls.ensure_alive("fmi3EnterInitializationMode")?;
+        // SAFETY: a live instance of this binary and arguments valid for the call: slices with their lengths, NUL-terminated strings, out pointers to locals.
         let raw = unsafe {
             (self.api.enter_initialization_mode)(
                 self.inst,
@@ -306,6 +310,7 @@ impl Instance3 {
     pub fn get_string(&mut self, vrs: &[u32]) -> Result<Vec<String>> {
         self.calls.ensure_alive("fmi3GetString")?;
         let mut ptrs = vec![std::ptr::null::<c_char>(); vrs.len()];
+        // SAFETY: a live instance of this binary and arguments valid for the call: slices with their lengths, NUL-terminated strings, out pointers to locals.
         let raw = unsafe {
             (self.api.get_string)(
                 self.inst,
@@ -316,6 +321,7 @@ impl Instance3 {
             )
         };
         self.calls.check(raw, "fmi3GetString")?;
+        // SAFETY: the FMU returned NUL-terminated strings (or null) that it owns until its next call; they are copied now.
         Ok(unsafe { owned_strings(ptrs) })
     }
 
@@ -324,6 +330,7 @@ impl Instance3 {
         let ptrs = self
             .calls
             .c_strings("fmi3SetString", &mut self.strings, values)?;
+        // SAFETY: a live instance of this binary and arguments valid for the call: slices with their lengths, NUL-terminated strings, out pointers to locals.
         let raw = unsafe {
             (self.api.set_string)(
                 self.inst,
@@ -344,6 +351,7 @@ impl Instance3 {
         self.calls.ensure_alive("fmi3DoStep")?;
         let (mut event, mut terminate, mut early) = (false, false, false);
         let mut last = t + h;
+        // SAFETY: a live instance of this binary and arguments valid for the call: slices with their lengths, NUL-terminated strings, out pointers to locals.
         let raw = unsafe {
             (self.api.do_step)(
                 self.inst,
@@ -406,6 +414,7 @@ impl Instance3 {
         f: Option<unsafe extern "C" fn(Inst) -> c_int>,
     ) -> Result<()> {
         let f = f.ok_or_else(|| self.calls.unsupported(function))?;
+        // SAFETY: a live instance of this binary and arguments valid for the call: slices with their lengths, NUL-terminated strings, out pointers to locals.
         let raw = unsafe { f(self.inst) };
         self.calls.check(raw, function).map(|_| ())
     }
@@ -422,6 +431,7 @@ impl Instance3 {
             let (mut again, mut terminate, mut nominals, mut values, mut next_defined) =
                 (false, false, false, false, false);
             let mut next = 0.0;
+            // SAFETY: a live instance of this binary and arguments valid for the call: slices with their lengths, NUL-terminated strings, out pointers to locals.
             let raw = unsafe {
                 f(
                     self.inst,
@@ -477,6 +487,7 @@ impl Drop for Instance3 {
         }
         self.calls
             .free_live_states(self.api.free_fmu_state, self.inst);
+        // SAFETY: the instance is live (nothing is called after a fatal status) and is freed once, here.
         unsafe {
             if self.calls.needs_terminate {
                 (self.api.terminate)(self.inst);

@@ -144,7 +144,9 @@ pub(crate) unsafe fn deliver_to_env(
         }
         // SAFETY: see the function's contract.
         let ctx = unsafe { &*(env as *const LogContext) };
+        // SAFETY: the FMU passes NUL-terminated strings (or null) that are valid during the callback.
         let category = unsafe { c_text(category) };
+        // SAFETY: the FMU passes NUL-terminated strings (or null) that are valid during the callback.
         let message = unsafe { c_text(message) };
         ctx.deliver(Status::from_raw(status), &category, &message);
     });

@@ -183,6 +183,7 @@ fn conventional_mode_never_changes_q_d() {
         "near the singularity the avoidance acts"
     );
     let flag = 0;
+    // SAFETY: in-process calls of this test binary's FMI functions: the instance is live (or freed, which the registry rejects) and every other pointer is null or a live local of the given length.
     assert_eq!(unsafe { fmi2SetBoolean(f.0, &t::AVOIDANCE, 1, &flag) }, 0);
     for i in 50..80 {
         assert_eq!(f.step(i as f64 * 0.01, 0.01), 0);
@@ -202,11 +203,13 @@ fn fmu_state_rollback_reproduces_the_outputs() {
         assert_eq!(f.step(i as f64 * 0.01, 0.01), 0);
     }
     let mut s = null_mut();
+    // SAFETY: in-process calls of this test binary's FMI functions: the instance is live (or freed, which the registry rejects) and every other pointer is null or a live local of the given length.
     assert_eq!(unsafe { fmi2GetFMUstate(f.0, &mut s) }, 0);
     for i in 20..40 {
         assert_eq!(f.step(i as f64 * 0.01, 0.01), 0);
     }
     let after = (f.real(t::PSI_A), f.real(t::U4));
+    // SAFETY: in-process calls of this test binary's FMI functions: the instance is live (or freed, which the registry rejects) and every other pointer is null or a live local of the given length.
     assert_eq!(unsafe { fmi2SetFMUstate(f.0, s) }, 0);
     for i in 20..40 {
         assert_eq!(f.step(i as f64 * 0.01, 0.01), 0);
@@ -216,5 +219,6 @@ fn fmu_state_rollback_reproduces_the_outputs() {
         after,
         "replay after rollback is identical"
     );
+    // SAFETY: in-process calls of this test binary's FMI functions: the instance is live (or freed, which the registry rejects) and every other pointer is null or a live local of the given length.
     assert_eq!(unsafe { fmi2FreeFMUstate(f.0, &mut s) }, 0);
 }

@@ -49,6 +49,7 @@ fn do_step_with_avoidance_active_allocates_nothing() {
     let mut u = [0.0; 4];
     let mut d_iota = [0; 4];
     let mut active = 0;
+    // SAFETY: in-process calls of this test binary's FMI functions: the instance is live (or freed, which the registry rejects) and every other pointer is null or a live local of the given length.
     unsafe {
         let c = fmi2Instantiate(name.as_ptr(), 1, guid.as_ptr(), null(), &cb, 0, 0);
         assert_eq!(fmi2EnterInitializationMode(c), 0);

@@ -48,6 +48,7 @@ fn main() {
     let guid = CString::new(d.guid()).unwrap();
     let name = CString::new("bench").unwrap();
     let mut fmi = Vec::with_capacity(N);
+    // SAFETY: in-process calls of this test binary's FMI functions: the instance is live (or freed, which the registry rejects) and every other pointer is null or a live local of the given length.
     unsafe {
         use __fmi2_exports::*;
         let c = fmi2Instantiate(name.as_ptr(), 1, guid.as_ptr(), std::ptr::null(), &cb, 0, 0);

@@ -56,6 +56,7 @@ impl Api {
         n_values: usize,
     ) -> Result<&'a [u32], FmiError> {
         counts(function, nvr, n_values)?;
+        // SAFETY: `vr` points to `nvr` value references (the caller's contract); `slice` rejects null.
         unsafe { slice(function, self.vr_arg, vr, nvr) }
     }
 }
@@ -86,6 +87,7 @@ pub unsafe fn get<M: Model, T: Scalar, C: CValue<T>>(
     values: *mut C,
     n_values: usize,
 ) -> c_int {
+    // SAFETY: the instance is looked up in the registry; the arrays are checked for null and read with the importer's counts.
     status(unsafe {
         with_instance::<M>(instance, api.kind, function, |inst| {
             let vrs = api.value_references(function, vr, nvr, n_values)?;
@@ -108,6 +110,7 @@ pub unsafe fn set<M: Model, T: Scalar, C: CValue<T>>(
     values: *const C,
     n_values: usize,
 ) -> c_int {
+    // SAFETY: the instance is looked up in the registry; the arrays are checked for null and read with the importer's counts.
     status(unsafe {
         with_instance::<M>(instance, api.kind, function, |inst| {
             let vrs = api.value_references(function, vr, nvr, n_values)?;
@@ -135,6 +138,7 @@ pub unsafe fn get_absent<M: Model>(
     values: *mut c_void,
     n_values: usize,
 ) -> c_int {
+    // SAFETY: the instance is looked up in the registry; the arrays are checked for null and read with the importer's counts.
     status(unsafe {
         with_instance::<M>(instance, api.kind, function, |inst| {
             let vrs = api.value_references(function, vr, nvr, n_values)?;
@@ -161,6 +165,7 @@ pub unsafe fn set_absent<M: Model>(
     values: *const c_void,
     n_values: usize,
 ) -> c_int {
+    // SAFETY: the instance is looked up in the registry; the arrays are checked for null and read with the importer's counts.
     status(unsafe {
         with_instance::<M>(instance, api.kind, function, |inst| {
             let vrs = api.value_references(function, vr, nvr, n_values)?;

@@ -91,6 +91,7 @@ pub unsafe fn instantiate<M: Model>(
 /// # Safety
 /// `c` as returned by [`instantiate`].
 pub unsafe fn free_instance<M: Model>(c: fmi2Component) {
+    // SAFETY: the importer's arguments as the standard defines them; the body looks the instance up in the registry and checks every pointer before use.
     unsafe { lifecycle::free::<M>(c, KIND) }
 }
 
@@ -104,6 +105,7 @@ pub unsafe fn set_debug_logging<M: Model>(
 ) -> fmi2Status {
     const F: &str = "fmi2SetDebugLogging";
     let on = logging_on != 0;
+    // SAFETY: the importer's arguments as the standard defines them; the body looks the instance up in the registry and checks every pointer before use.
     st(unsafe { lifecycle::set_debug_logging::<M>(c, KIND, F, on, n_categories, categories) })
 }
 
@@ -118,6 +120,7 @@ pub unsafe fn setup_experiment<M: Model>(
     stop_time: fmi2Real,
 ) -> fmi2Status {
     const F: &str = "fmi2SetupExperiment";
+    // SAFETY: the importer's arguments as the standard defines them; the body looks the instance up in the registry and checks every pointer before use.
     st(unsafe {
         with_instance::<M>(c, KIND, F, |inst| {
             inst.setup_experiment(F, start_time, (stop_time_defined != 0).then_some(stop_time))?;
@@ -130,6 +133,7 @@ pub unsafe fn setup_experiment<M: Model>(
 /// FMI 2.0 contract.
 pub unsafe fn enter_initialization_mode<M: Model>(c: fmi2Component) -> fmi2Status {
     const F: &str = "fmi2EnterInitializationMode";
+    // SAFETY: the importer's arguments as the standard defines them; the body looks the instance up in the registry and checks every pointer before use.
     st(unsafe { lifecycle::transition::<M>(c, KIND, F, Instance::enter_initialization_mode) })
 }
 
@@ -137,36 +141,42 @@ pub unsafe fn enter_initialization_mode<M: Model>(c: fmi2Component) -> fmi2Statu
 /// FMI 2.0 contract.
 pub unsafe fn exit_initialization_mode<M: Model>(c: fmi2Component) -> fmi2Status {
     const F: &str = "fmi2ExitInitializationMode";
+    // SAFETY: the importer's arguments as the standard defines them; the body looks the instance up in the registry and checks every pointer before use.
     st(unsafe { lifecycle::transition::<M>(c, KIND, F, Instance::exit_initialization_mode) })
 }
 
 /// # Safety
 /// FMI 2.0 contract.
 pub unsafe fn terminate<M: Model>(c: fmi2Component) -> fmi2Status {
+    // SAFETY: the importer's arguments as the standard defines them; the body looks the instance up in the registry and checks every pointer before use.
     st(unsafe { lifecycle::transition::<M>(c, KIND, "fmi2Terminate", Instance::terminate) })
 }
 
 /// # Safety
 /// FMI 2.0 contract.
 pub unsafe fn reset<M: Model>(c: fmi2Component) -> fmi2Status {
+    // SAFETY: the importer's arguments as the standard defines them; the body looks the instance up in the registry and checks every pointer before use.
     st(unsafe { lifecycle::reset::<M>(c, KIND, "fmi2Reset") })
 }
 
 /// # Safety
 /// FMI 2.0 contract.
 pub unsafe fn get_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
+    // SAFETY: the importer's arguments as the standard defines them; the body looks the instance up in the registry and checks every pointer before use.
     st(unsafe { lifecycle::get_state::<M>(c, KIND, "fmi2GetFMUstate", state) })
 }
 
 /// # Safety
 /// FMI 2.0 contract.
 pub unsafe fn set_fmu_state<M: Model>(c: fmi2Component, state: fmi2FMUstate) -> fmi2Status {
+    // SAFETY: the importer's arguments as the standard defines them; the body looks the instance up in the registry and checks every pointer before use.
     st(unsafe { lifecycle::set_state::<M>(c, KIND, "fmi2SetFMUstate", state) })
 }
 
 /// # Safety
 /// FMI 2.0 contract.
 pub unsafe fn free_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
+    // SAFETY: the importer's arguments as the standard defines them; the body looks the instance up in the registry and checks every pointer before use.
     st(unsafe { lifecycle::free_state::<M>(c, KIND, "fmi2FreeFMUstate", state) })
 }
 
@@ -179,6 +189,7 @@ pub unsafe fn unsupported<M: Model>(
     function: &'static str,
     reason: &'static str,
 ) -> fmi2Status {
+    // SAFETY: the importer's arguments as the standard defines them; the body looks the instance up in the registry and checks every pointer before use.
     st(unsafe { lifecycle::unsupported::<M>(c, KIND, function, reason) })
 }
 
@@ -199,6 +210,7 @@ pub unsafe fn do_step<M: Model>(
     _no_set_prior: fmi2Boolean,
 ) -> fmi2Status {
     const F: &str = "fmi2DoStep";
+    // SAFETY: the importer's arguments as the standard defines them; the body looks the instance up in the registry and checks every pointer before use.
     st(unsafe { with_instance::<M>(c, KIND, F, |inst| inst.do_step(F, t, h).map(|_| Status::Ok)) })
 }
 
@@ -231,6 +243,7 @@ unsafe fn status_query<M: Model, V>(
     value: *mut V,
     known: Option<Known<M, V>>,
 ) -> fmi2Status {
+    // SAFETY: the importer's arguments as the standard defines them; the body looks the instance up in the registry and checks every pointer before use.
     st(unsafe {
         with_instance::<M>(c, KIND, function, |inst| {
             inst.require(function, Call::GetStatus)?;
@@ -261,6 +274,7 @@ pub unsafe fn get_status<M: Model>(
     kind: fmi2StatusKind,
     value: *mut fmi2Status,
 ) -> fmi2Status {
+    // SAFETY: the importer's arguments as the standard defines them; the body looks the instance up in the registry and checks every pointer before use.
     unsafe { status_query::<M, _>(c, "fmi2GetStatus", kind, value, None) }
 }
 
@@ -272,6 +286,7 @@ pub unsafe fn get_real_status<M: Model>(
     value: *mut fmi2Real,
 ) -> fmi2Status {
     let known: Known<M, f64> = (fmi2LastSuccessfulTime, |inst| inst.time());
+    // SAFETY: the importer's arguments as the standard defines them; the body looks the instance up in the registry and checks every pointer before use.
     unsafe { status_query(c, "fmi2GetRealStatus", kind, value, Some(known)) }
 }
 
@@ -282,6 +297,7 @@ pub unsafe fn get_integer_status<M: Model>(
     kind: fmi2StatusKind,
     value: *mut fmi2Integer,
 ) -> fmi2Status {
+    // SAFETY: the importer's arguments as the standard defines them; the body looks the instance up in the registry and checks every pointer before use.
     unsafe { status_query::<M, _>(c, "fmi2GetIntegerStatus", kind, value, None) }
 }
 
@@ -294,6 +310,7 @@ pub unsafe fn get_boolean_status<M: Model>(
 ) -> fmi2Status {
     // The FMU never asks to end the simulation.
     let known: Known<M, fmi2Boolean> = (fmi2Terminated, |_| fmi2False);
+    // SAFETY: the importer's arguments as the standard defines them; the body looks the instance up in the registry and checks every pointer before use.
     unsafe { status_query(c, "fmi2GetBooleanStatus", kind, value, Some(known)) }
 }
 
@@ -304,6 +321,7 @@ pub unsafe fn get_string_status<M: Model>(
     kind: fmi2StatusKind,
     value: *mut fmi2String,
 ) -> fmi2Status {
+    // SAFETY: the importer's arguments as the standard defines them; the body looks the instance up in the registry and checks every pointer before use.
     unsafe { status_query::<M, _>(c, "fmi2GetStringStatus", kind, value, None) }
 }
 

@@ -119,6 +119,7 @@ pub unsafe fn instantiate_refused(
 /// # Safety
 /// `instance` as returned by [`instantiate_co_simulation`].
 pub unsafe fn free_instance<M: Model>(instance: fmi3Instance) {
+    // SAFETY: the importer's arguments as the standard defines them; the body looks the instance up in the registry and checks every pointer before use.
     unsafe { lifecycle::free::<M>(instance, KIND) }
 }
 
@@ -131,6 +132,7 @@ pub unsafe fn set_debug_logging<M: Model>(
     categories: *const fmi3String,
 ) -> fmi3Status {
     const F: &str = "fmi3SetDebugLogging";
+    // SAFETY: the importer's arguments as the standard defines them; the body looks the instance up in the registry and checks every pointer before use.
     st(unsafe {
         lifecycle::set_debug_logging::<M>(instance, KIND, F, logging_on, n_categories, categories)
     })
@@ -147,6 +149,7 @@ pub unsafe fn enter_initialization_mode<M: Model>(
     stop_time: fmi3Float64,
 ) -> fmi3Status {
     const F: &str = "fmi3EnterInitializationMode";
+    // SAFETY: the importer's arguments as the standard defines them; the body looks the instance up in the registry and checks every pointer before use.
     st(unsafe {
         with_instance::<M>(instance, KIND, F, |inst| {
             inst.setup_experiment(F, start_time, stop_time_defined.then_some(stop_time))?;
@@ -161,6 +164,7 @@ pub unsafe fn enter_initialization_mode<M: Model>(
 pub unsafe fn exit_initialization_mode<M: Model>(instance: fmi3Instance) -> fmi3Status {
     const F: &str = "fmi3ExitInitializationMode";
     st(
+        // SAFETY: the importer's arguments as the standard defines them; the body looks the instance up in the registry and checks every pointer before use.
         unsafe {
             lifecycle::transition::<M>(instance, KIND, F, Instance::exit_initialization_mode)
         },
@@ -170,12 +174,14 @@ pub unsafe fn exit_initialization_mode<M: Model>(instance: fmi3Instance) -> fmi3
 /// # Safety
 /// FMI 3.0 contract.
 pub unsafe fn terminate<M: Model>(instance: fmi3Instance) -> fmi3Status {
+    // SAFETY: the importer's arguments as the standard defines them; the body looks the instance up in the registry and checks every pointer before use.
     st(unsafe { lifecycle::transition::<M>(instance, KIND, "fmi3Terminate", Instance::terminate) })
 }
 
 /// # Safety
 /// FMI 3.0 contract.
 pub unsafe fn reset<M: Model>(instance: fmi3Instance) -> fmi3Status {
+    // SAFETY: the importer's arguments as the standard defines them; the body looks the instance up in the registry and checks every pointer before use.
     st(unsafe { lifecycle::reset::<M>(instance, KIND, "fmi3Reset") })
 }
 
@@ -185,12 +191,14 @@ pub unsafe fn get_fmu_state<M: Model>(
     instance: fmi3Instance,
     state: *mut fmi3FMUState,
 ) -> fmi3Status {
+    // SAFETY: the importer's arguments as the standard defines them; the body looks the instance up in the registry and checks every pointer before use.
     st(unsafe { lifecycle::get_state::<M>(instance, KIND, "fmi3GetFMUState", state) })
 }
 
 /// # Safety
 /// FMI 3.0 contract.
 pub unsafe fn set_fmu_state<M: Model>(instance: fmi3Instance, state: fmi3FMUState) -> fmi3Status {
+    // SAFETY: the importer's arguments as the standard defines them; the body looks the instance up in the registry and checks every pointer before use.
     st(unsafe { lifecycle::set_state::<M>(instance, KIND, "fmi3SetFMUState", state) })
 }
 
@@ -200,6 +208,7 @@ pub unsafe fn free_fmu_state<M: Model>(
     instance: fmi3Instance,
     state: *mut fmi3FMUState,
 ) -> fmi3Status {
+    // SAFETY: the importer's arguments as the standard defines them; the body looks the instance up in the registry and checks every pointer before use.
     st(unsafe { lifecycle::free_state::<M>(instance, KIND, "fmi3FreeFMUState", state) })
 }
 
@@ -217,6 +226,7 @@ pub unsafe fn do_step<M: Model>(
     last_successful_time: *mut fmi3Float64,
 ) -> fmi3Status {
     const F: &str = "fmi3DoStep";
+    // SAFETY: the importer's arguments as the standard defines them; the body looks the instance up in the registry and checks every pointer before use.
     st(unsafe {
         with_instance::<M>(instance, KIND, F, |inst| {
             for (p, name) in [
@@ -252,6 +262,7 @@ pub unsafe fn unsupported<M: Model>(
     function: &'static str,
     reason: &'static str,
 ) -> fmi3Status {
+    // SAFETY: the importer's arguments as the standard defines them; the body looks the instance up in the registry and checks every pointer before use.
     st(unsafe { lifecycle::unsupported::<M>(instance, KIND, function, reason) })
 }
 

@@ -136,6 +136,7 @@ pub(crate) unsafe fn set_debug_logging<M: Model>(
     n_categories: usize,
     categories: *const *const c_char,
 ) -> Status {
+    // SAFETY: `ptr` is dereferenced only after the registry confirms a live instance of `M` (with_instance); the other pointers are checked by the body before use.
     unsafe {
         with_instance::<M>(ptr, kind, function, |inst| {
             let cats = slice(function, "categories", categories, n_categories)?;
@@ -175,6 +176,7 @@ pub(crate) unsafe fn transition<M: Model>(
     function: &'static str,
     step: fn(&mut Instance<M>, &'static str) -> Result<(), FmiError>,
 ) -> Status {
+    // SAFETY: `ptr` is dereferenced only after the registry confirms a live instance of `M` (with_instance); the other pointers are checked by the body before use.
     unsafe {
         with_instance::<M>(ptr, kind, function, |inst| {
             step(inst, function).map(|_| Status::Ok)
@@ -189,6 +191,7 @@ pub(crate) unsafe fn reset<M: Model>(
     kind: Kind,
     function: &'static str,
 ) -> Status {
+    // SAFETY: `ptr` is dereferenced only after the registry confirms a live instance of `M` (with_instance); the other pointers are checked by the body before use.
     unsafe {
         with_instance::<M>(ptr, kind, function, |inst| {
             inst.reset();
@@ -207,6 +210,7 @@ pub(crate) unsafe fn unsupported<M: Model>(
     function: &'static str,
     reason: &'static str,
 ) -> Status {
+    // SAFETY: `ptr` is dereferenced only after the registry confirms a live instance of `M` (with_instance); the other pointers are checked by the body before use.
     unsafe {
         with_instance::<M>(ptr, kind, function, |_| {
             Err(FmiError::Unsupported { function, reason })
@@ -225,6 +229,7 @@ pub(crate) unsafe fn get_state<M: Model>(
     function: &'static str,
     state: *mut *mut c_void,
 ) -> Status {
+    // SAFETY: `ptr` is dereferenced only after the registry confirms a live instance of `M` (with_instance); the other pointers are checked by the body before use.
     unsafe {
         with_instance::<M>(ptr, kind, function, |inst| {
             store_state(inst, function, state)
@@ -242,6 +247,7 @@ pub(crate) unsafe fn set_state<M: Model>(
     function: &'static str,
     state: *mut c_void,
 ) -> Status {
+    // SAFETY: `ptr` is dereferenced only after the registry confirms a live instance of `M` (with_instance); the other pointers are checked by the body before use.
     unsafe {
         with_instance::<M>(ptr, kind, function, |inst| {
             restore_state(inst, function, state)
@@ -259,6 +265,7 @@ pub(crate) unsafe fn free_state<M: Model>(
     function: &'static str,
     state: *mut *mut c_void,
 ) -> Status {
+    // SAFETY: `ptr` is dereferenced only after the registry confirms a live instance of `M` (with_instance); the other pointers are checked by the body before use.
     unsafe { with_instance::<M>(ptr, kind, function, |_| release_state::<M>(function, state)) }
 }
 

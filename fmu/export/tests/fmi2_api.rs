@@ -32,6 +32,7 @@ fn guid() -> String {
 fn instantiate_with(guid: &str, fmu_type: c_int) -> Fmu {
     let mut cap = Box::<Captured>::default();
     let cb = Box::new(fmi2_callbacks(&mut cap));
+    // SAFETY: in-process calls of this test binary's FMI functions: the instance is live (or freed, which the registry rejects) and every other pointer is null or a live local of the given length.
     let c = unsafe {
         fmi2Instantiate(
             cstr("lag").as_ptr(),
@@ -54,6 +55,7 @@ fn instantiate() -> Fmu {
 
 impl Fmu {
     fn init(&self) {
+        // SAFETY: in-process calls of this test binary's FMI functions: the instance is live (or freed, which the registry rejects) and every other pointer is null or a live local of the given length.
         unsafe {
             assert_eq!(fmi2SetupExperiment(self.c, 0, 0.0, 0.0, 0, 0.0), OK);
             assert_eq!(fmi2EnterInitializationMode(self.c), OK);
@@ -61,33 +63,40 @@ impl Fmu {
         }
     }
     fn set_real(&self, vr: u32, x: f64) -> c_int {
+        // SAFETY: in-process calls of this test binary's FMI functions: the instance is live (or freed, which the registry rejects) and every other pointer is null or a live local of the given length.
         unsafe { fmi2SetReal(self.c, &vr, 1, &x) }
     }
     fn real(&self, vr: u32) -> f64 {
         let mut x = f64::NAN;
+        // SAFETY: in-process calls of this test binary's FMI functions: the instance is live (or freed, which the registry rejects) and every other pointer is null or a live local of the given length.
         assert_eq!(unsafe { fmi2GetReal(self.c, &vr, 1, &mut x) }, OK);
         x
     }
     fn integer(&self, vr: u32) -> i32 {
         let mut x = -1;
+        // SAFETY: in-process calls of this test binary's FMI functions: the instance is live (or freed, which the registry rejects) and every other pointer is null or a live local of the given length.
         assert_eq!(unsafe { fmi2GetInteger(self.c, &vr, 1, &mut x) }, OK);
         x
     }
     fn step(&self, t: f64, h: f64) -> c_int {
+        // SAFETY: in-process calls of this test binary's FMI functions: the instance is live (or freed, which the registry rejects) and every other pointer is null or a live local of the given length.
         unsafe { fmi2DoStep(self.c, t, h, 1) }
     }
 }
 
 impl Drop for Fmu {
     fn drop(&mut self) {
+        // SAFETY: in-process calls of this test binary's FMI functions: the instance is live (or freed, which the registry rejects) and every other pointer is null or a live local of the given length.
         unsafe { fmi2FreeInstance(self.c) };
     }
 }
 
 #[test]
 fn version_and_platform() {
+    // SAFETY: the function returns a static NUL-terminated string.
     let v = unsafe { std::ffi::CStr::from_ptr(fmi2GetVersion()) };
     assert_eq!(v.to_str().unwrap(), "2.0");
+    // SAFETY: the function returns a static NUL-terminated string.
     let p = unsafe { std::ffi::CStr::from_ptr(fmi2GetTypesPlatform()) };
     assert_eq!(p.to_str().unwrap(), "default");
 }
@@ -145,17 +154,22 @@ fn out_of_order_calls_are_errors_and_leave_the_instance_usable() {
         "{:?}",
         f.cap.messages
     );
+    // SAFETY: in-process calls of this test binary's FMI functions: the instance is live (or freed, which the registry rejects) and every other pointer is null or a live local of the given length.
     assert_eq!(unsafe { fmi2ExitInitializationMode(f.c) }, ERROR);
+    // SAFETY: in-process calls of this test binary's FMI functions: the instance is live (or freed, which the registry rejects) and every other pointer is null or a live local of the given length.
     assert_eq!(unsafe { fmi2Terminate(f.c) }, ERROR);
     let mut x = 0.0;
     assert_eq!(
+        // SAFETY: in-process calls of this test binary's FMI functions: the instance is live (or freed, which the registry rejects) and every other pointer is null or a live local of the given length.
         unsafe { fmi2GetReal(f.c, &t::Y, 1, &mut x) },
         ERROR,
         "no get before initialization in FMI 2.0"
     );
     f.init();
+    // SAFETY: in-process calls of this test binary's FMI functions: the instance is live (or freed, which the registry rejects) and every other pointer is null or a live local of the given length.
     assert_eq!(unsafe { fmi2EnterInitializationMode(f.c) }, ERROR);
     assert_eq!(
+        // SAFETY: in-process calls of this test binary's FMI functions: the instance is live (or freed, which the registry rejects) and every other pointer is null or a live local of the given length.
         unsafe { fmi2SetupExperiment(f.c, 0, 0.0, 0.0, 0, 0.0) },
         ERROR
     );
@@ -169,6 +183,7 @@ fn out_of_order_calls_are_errors_and_leave_the_instance_usable() {
     assert_eq!(f.step(0.01, 0.0), ERROR);
     assert_eq!(f.step(0.01, f64::NAN), ERROR);
     assert_eq!(f.step(0.01, 0.01), OK);
+    // SAFETY: in-process calls of this test binary's FMI functions: the instance is live (or freed, which the registry rejects) and every other pointer is null or a live local of the given length.
     assert_eq!(unsafe { fmi2Terminate(f.c) }, OK);
     assert_eq!(f.step(0.02, 0.01), ERROR);
     assert_eq!(
@@ -176,6 +191,7 @@ fn out_of_order_calls_are_errors_and_leave_the_instance_usable() {
         f.real(t::Y),
         "outputs readable after terminate"
     );
+    // SAFETY: in-process calls of this test binary's FMI functions: the instance is live (or freed, which the registry rejects) and every other pointer is null or a live local of the given length.
     assert_eq!(unsafe { fmi2Reset(f.c) }, OK);
     f.init();
     assert_eq!(f.integer(t::CYCLES), 0);
@@ -188,11 +204,14 @@ fn unknown_value_references_and_wrong_types_are_errors() {
     assert_eq!(f.set_real(9999, 1.0), ERROR);
     assert!(f.cap.contains("value reference 9999 does not exist"));
     let mut i = 0;
+    // SAFETY: in-process calls of this test binary's FMI functions: the instance is live (or freed, which the registry rejects) and every other pointer is null or a live local of the given length.
     assert_eq!(unsafe { fmi2GetInteger(f.c, &t::Y, 1, &mut i) }, ERROR);
     assert!(f.cap.contains("is of type Real"));
     let mut s: *const c_char = null();
+    // SAFETY: in-process calls of this test binary's FMI functions: the instance is live (or freed, which the registry rejects) and every other pointer is null or a live local of the given length.
     assert_eq!(unsafe { fmi2GetString(f.c, &t::Y, 1, &mut s) }, ERROR);
     assert_eq!(
+        // SAFETY: in-process calls of this test binary's FMI functions: the instance is live (or freed, which the registry rejects) and every other pointer is null or a live local of the given length.
         unsafe { fmi2GetString(f.c, null(), 0, null_mut()) },
         OK,
         "zero values is a valid no-op"
@@ -201,9 +220,11 @@ fn unknown_value_references_and_wrong_types_are_errors() {
     let vrs = [t::Y, 4242];
     let mut out = [0.0; 2];
     assert_eq!(
+        // SAFETY: in-process calls of this test binary's FMI functions: the instance is live (or freed, which the registry rejects) and every other pointer is null or a live local of the given length.
         unsafe { fmi2GetReal(f.c, vrs.as_ptr(), 2, out.as_mut_ptr()) },
         ERROR
     );
+    // SAFETY: in-process calls of this test binary's FMI functions: the instance is live (or freed, which the registry rejects) and every other pointer is null or a live local of the given length.
     assert_eq!(unsafe { fmi2GetReal(f.c, &t::Y, 1, &mut x) }, OK);
 }
 
@@ -211,12 +232,18 @@ fn unknown_value_references_and_wrong_types_are_errors() {
 fn null_pointers_are_errors() {
     let f = instantiate();
     f.init();
+    // SAFETY: in-process calls of this test binary's FMI functions: the instance is live (or freed, which the registry rejects) and every other pointer is null or a live local of the given length.
     assert_eq!(unsafe { fmi2SetReal(f.c, null(), 1, &1.0) }, ERROR);
     assert!(f.cap.contains("argument vr is a null pointer"));
+    // SAFETY: in-process calls of this test binary's FMI functions: the instance is live (or freed, which the registry rejects) and every other pointer is null or a live local of the given length.
     assert_eq!(unsafe { fmi2GetReal(f.c, &t::Y, 1, null_mut()) }, ERROR);
+    // SAFETY: in-process calls of this test binary's FMI functions: the instance is live (or freed, which the registry rejects) and every other pointer is null or a live local of the given length.
     assert_eq!(unsafe { fmi2SetReal(f.c, null(), 0, null()) }, OK);
+    // SAFETY: in-process calls of this test binary's FMI functions: the instance is live (or freed, which the registry rejects) and every other pointer is null or a live local of the given length.
     assert_eq!(unsafe { fmi2DoStep(null_mut(), 0.0, 0.01, 0) }, ERROR);
+    // SAFETY: in-process calls of this test binary's FMI functions: the instance is live (or freed, which the registry rejects) and every other pointer is null or a live local of the given length.
     assert_eq!(unsafe { fmi2GetFMUstate(f.c, null_mut()) }, ERROR);
+    // SAFETY: in-process calls of this test binary's FMI functions: the instance is live (or freed, which the registry rejects) and every other pointer is null or a live local of the given length.
     assert!(unsafe {
         fmi2Instantiate(
             cstr("x").as_ptr(),
@@ -249,6 +276,7 @@ fn nan_and_out_of_range_inputs_are_rejected_and_change_nothing() {
     let vrs = [t::U, t::TAU];
     let vals = [0.9, f64::NAN];
     assert_eq!(
+        // SAFETY: in-process calls of this test binary's FMI functions: the instance is live (or freed, which the registry rejects) and every other pointer is null or a live local of the given length.
         unsafe { fmi2SetReal(f.c, vrs.as_ptr(), 2, vals.as_ptr()) },
         ERROR
     );
@@ -290,6 +318,7 @@ fn parameters_follow_their_variability() {
 fn outputs_in_initialization_mode_are_the_initial_values() {
     let f = instantiate();
     assert_eq!(f.set_real(t::Y0, 0.25), OK);
+    // SAFETY: in-process calls of this test binary's FMI functions: the instance is live (or freed, which the registry rejects) and every other pointer is null or a live local of the given length.
     unsafe {
         assert_eq!(fmi2SetupExperiment(f.c, 0, 0.0, 0.0, 0, 0.0), OK);
         assert_eq!(fmi2EnterInitializationMode(f.c), OK);
@@ -301,6 +330,7 @@ fn outputs_in_initialization_mode_are_the_initial_values() {
         "fixed parameters may change in initialization mode"
     );
     assert_eq!(f.real(t::Y), 0.5, "initial outputs follow the change");
+    // SAFETY: in-process calls of this test binary's FMI functions: the instance is live (or freed, which the registry rejects) and every other pointer is null or a live local of the given length.
     assert_eq!(unsafe { fmi2ExitInitializationMode(f.c) }, OK);
     assert_eq!(f.real(t::Y), 0.5);
 }
@@ -320,6 +350,7 @@ fn a_failing_model_puts_the_instance_in_the_error_state_until_reset() {
     assert_eq!(f.set_real(t::U, 0.0), ERROR);
     assert!(f.cap.contains("error state"));
     assert_eq!(f.real(t::Y), 0.0, "values stay readable in the error state");
+    // SAFETY: in-process calls of this test binary's FMI functions: the instance is live (or freed, which the registry rejects) and every other pointer is null or a live local of the given length.
     assert_eq!(unsafe { fmi2Reset(f.c) }, OK);
     f.init();
     assert_eq!(f.step(0.0, 0.01), OK);
@@ -333,29 +364,35 @@ fn fmu_state_rolls_back_and_can_be_reused_and_freed() {
     assert_eq!(f.step(0.0, 0.05), OK);
     let (y1, c1) = (f.real(t::Y), f.integer(t::CYCLES));
     let mut s: *mut c_void = null_mut();
+    // SAFETY: in-process calls of this test binary's FMI functions: the instance is live (or freed, which the registry rejects) and every other pointer is null or a live local of the given length.
     assert_eq!(unsafe { fmi2GetFMUstate(f.c, &mut s) }, OK);
     assert!(!s.is_null());
     assert_eq!(f.step(0.05, 0.05), OK);
     assert_ne!(f.real(t::Y), y1);
+    // SAFETY: in-process calls of this test binary's FMI functions: the instance is live (or freed, which the registry rejects) and every other pointer is null or a live local of the given length.
     assert_eq!(unsafe { fmi2SetFMUstate(f.c, s) }, OK);
     assert_eq!((f.real(t::Y), f.integer(t::CYCLES)), (y1, c1));
     assert_eq!(f.step(0.05, 0.05), OK, "time was rolled back too");
     let s_before = s;
     assert_eq!(
+        // SAFETY: in-process calls of this test binary's FMI functions: the instance is live (or freed, which the registry rejects) and every other pointer is null or a live local of the given length.
         unsafe { fmi2GetFMUstate(f.c, &mut s) },
         OK,
         "an existing state is overwritten"
     );
     assert_eq!(s, s_before);
+    // SAFETY: in-process calls of this test binary's FMI functions: the instance is live (or freed, which the registry rejects) and every other pointer is null or a live local of the given length.
     assert_eq!(unsafe { fmi2FreeFMUstate(f.c, &mut s) }, OK);
     assert!(s.is_null());
     assert_eq!(
+        // SAFETY: in-process calls of this test binary's FMI functions: the instance is live (or freed, which the registry rejects) and every other pointer is null or a live local of the given length.
         unsafe { fmi2SetFMUstate(f.c, s_before) },
         ERROR,
         "a freed state is rejected"
     );
     let mut size = 0usize;
     assert_eq!(
+        // SAFETY: in-process calls of this test binary's FMI functions: the instance is live (or freed, which the registry rejects) and every other pointer is null or a live local of the given length.
         unsafe { fmi2SerializedFMUstateSize(f.c, s_before, &mut size) },
         ERROR
     );
@@ -367,26 +404,33 @@ fn unsupported_functions_say_why() {
     let f = instantiate();
     f.init();
     assert_eq!(
+        // SAFETY: in-process calls of this test binary's FMI functions: the instance is live (or freed, which the registry rejects) and every other pointer is null or a live local of the given length.
         unsafe { fmi2GetDirectionalDerivative(f.c, null(), 0, null(), 0, null(), null_mut()) },
         ERROR
     );
     assert!(f.cap.contains("providesDirectionalDerivative is false"));
     assert_eq!(
+        // SAFETY: in-process calls of this test binary's FMI functions: the instance is live (or freed, which the registry rejects) and every other pointer is null or a live local of the given length.
         unsafe { fmi2SetRealInputDerivatives(f.c, null(), 0, null(), null()) },
         ERROR
     );
     assert_eq!(
+        // SAFETY: in-process calls of this test binary's FMI functions: the instance is live (or freed, which the registry rejects) and every other pointer is null or a live local of the given length.
         unsafe { fmi2GetRealOutputDerivatives(f.c, null(), 0, null(), null_mut()) },
         ERROR
     );
+    // SAFETY: in-process calls of this test binary's FMI functions: the instance is live (or freed, which the registry rejects) and every other pointer is null or a live local of the given length.
     assert_eq!(unsafe { fmi2CancelStep(f.c) }, ERROR);
     let mut st = 0;
+    // SAFETY: in-process calls of this test binary's FMI functions: the instance is live (or freed, which the registry rejects) and every other pointer is null or a live local of the given length.
     assert_eq!(unsafe { fmi2GetStatus(f.c, 0, &mut st) }, DISCARD);
     assert_eq!(f.step(0.0, 0.01), OK);
     let mut time = 0.0;
+    // SAFETY: in-process calls of this test binary's FMI functions: the instance is live (or freed, which the registry rejects) and every other pointer is null or a live local of the given length.
     assert_eq!(unsafe { fmi2GetRealStatus(f.c, 2, &mut time) }, OK);
     assert!((time - 0.01).abs() < 1e-15);
     let mut b = 7;
+    // SAFETY: in-process calls of this test binary's FMI functions: the instance is live (or freed, which the registry rejects) and every other pointer is null or a live local of the given length.
     assert_eq!(unsafe { fmi2GetBooleanStatus(f.c, 3, &mut b) }, OK);
     assert_eq!(b, 0);
 }
@@ -396,6 +440,7 @@ fn debug_logging_categories() {
     let f = instantiate();
     let cats = [cstr("logCalls")];
     let ptrs: Vec<*const c_char> = cats.iter().map(|c| c.as_ptr()).collect();
+    // SAFETY: in-process calls of this test binary's FMI functions: the instance is live (or freed, which the registry rejects) and every other pointer is null or a live local of the given length.
     assert_eq!(unsafe { fmi2SetDebugLogging(f.c, 1, 1, ptrs.as_ptr()) }, OK);
     f.init();
     assert!(
@@ -405,6 +450,7 @@ fn debug_logging_categories() {
     let bad = [cstr("noSuchCategory")];
     let bad_ptrs: Vec<*const c_char> = bad.iter().map(|c| c.as_ptr()).collect();
     assert_eq!(
+        // SAFETY: in-process calls of this test binary's FMI functions: the instance is live (or freed, which the registry rejects) and every other pointer is null or a live local of the given length.
         unsafe { fmi2SetDebugLogging(f.c, 1, 1, bad_ptrs.as_ptr()) },
         ERROR
     );
@@ -429,10 +475,12 @@ fn instances_are_independent_and_freed_pointers_are_rejected() {
     let stale = b.c;
     drop(b);
     assert_eq!(
+        // SAFETY: in-process calls of this test binary's FMI functions: the instance is live (or freed, which the registry rejects) and every other pointer is null or a live local of the given length.
         unsafe { fmi2DoStep(stale, 0.01, 0.01, 0) },
         ERROR,
         "freed instance"
     );
+    // SAFETY: in-process calls of this test binary's FMI functions: the instance is live (or freed, which the registry rejects) and every other pointer is null or a live local of the given length.
     unsafe { fmi2FreeInstance(stale) }; // double free is ignored
     assert_eq!(a.step(0.1, 0.01), OK);
 }
@@ -440,6 +488,7 @@ fn instances_are_independent_and_freed_pointers_are_rejected() {
 #[test]
 fn stop_time_is_enforced() {
     let f = instantiate();
+    // SAFETY: in-process calls of this test binary's FMI functions: the instance is live (or freed, which the registry rejects) and every other pointer is null or a live local of the given length.
     unsafe {
         assert_eq!(fmi2SetupExperiment(f.c, 0, 0.0, 0.0, 1, 0.02), OK);
         assert_eq!(fmi2EnterInitializationMode(f.c), OK);

@@ -24,7 +24,9 @@ fn stepping_allocates_nothing_in_either_standard() {
     let mut cap = Captured::default();
     cap.messages.reserve(16);
     let cb = fmi2_callbacks(&mut cap);
+    // SAFETY: in-process calls of this test binary's FMI functions: the instance is live (or freed, which the registry rejects) and every other pointer is null or a live local of the given length.
     let c = unsafe { fmi2Instantiate(cstr("a").as_ptr(), 1, guid.as_ptr(), null(), &cb, 0, 0) };
+    // SAFETY: in-process calls of this test binary's FMI functions: the instance is live (or freed, which the registry rejects) and every other pointer is null or a live local of the given length.
     unsafe {
         assert_eq!(fmi2EnterInitializationMode(c), 0);
         assert_eq!(fmi2ExitInitializationMode(c), 0);
@@ -36,6 +38,7 @@ fn stepping_allocates_nothing_in_either_standard() {
     let ((), fmi2_allocs) = alloc_count::count(|| {
         for i in 0..10_000 {
             let u = [(i as f64 * 0.01).sin(), 0.1];
+            // SAFETY: in-process calls of this test binary's FMI functions: the instance is live (or freed, which the registry rejects) and every other pointer is null or a live local of the given length.
             unsafe {
                 assert_eq!(fmi2SetReal(c, in_vrs.as_ptr(), 2, u.as_ptr()), 0);
                 assert_eq!(fmi2SetBoolean(c, &t::ENABLE, 1, &1), 0);
@@ -45,9 +48,11 @@ fn stepping_allocates_nothing_in_either_standard() {
             }
         }
     });
+    // SAFETY: in-process calls of this test binary's FMI functions: the instance is live (or freed, which the registry rejects) and every other pointer is null or a live local of the given length.
     unsafe { fmi2FreeInstance(c) };
 
     let env = &mut cap as *mut Captured as *mut std::ffi::c_void;
+    // SAFETY: in-process calls of this test binary's FMI functions: the instance is live (or freed, which the registry rejects) and every other pointer is null or a live local of the given length.
     let i3 = unsafe {
         fmi3InstantiateCoSimulation(
             cstr("b").as_ptr(),
@@ -64,6 +69,7 @@ fn stepping_allocates_nothing_in_either_standard() {
             None,
         )
     };
+    // SAFETY: in-process calls of this test binary's FMI functions: the instance is live (or freed, which the registry rejects) and every other pointer is null or a live local of the given length.
     unsafe {
         assert_eq!(
             fmi3EnterInitializationMode(i3, false, 0.0, 0.0, false, 0.0),
@@ -75,6 +81,7 @@ fn stepping_allocates_nothing_in_either_standard() {
         for i in 0..10_000 {
             let u = [(i as f64 * 0.01).cos(), 0.2];
             let (mut a, mut b, mut e, mut last) = (false, false, false, 0.0);
+            // SAFETY: in-process calls of this test binary's FMI functions: the instance is live (or freed, which the registry rejects) and every other pointer is null or a live local of the given length.
             unsafe {
                 assert_eq!(fmi3SetFloat64(i3, in_vrs.as_ptr(), 2, u.as_ptr(), 2), 0);
                 assert_eq!(
@@ -97,6 +104,7 @@ fn stepping_allocates_nothing_in_either_standard() {
             }
         }
     });
+    // SAFETY: in-process calls of this test binary's FMI functions: the instance is live (or freed, which the registry rejects) and every other pointer is null or a live local of the given length.
     unsafe { fmi3FreeInstance(i3) };
     assert_eq!(
         (fmi2_allocs, fmi3_allocs),

@@ -41,6 +41,7 @@ fn panic_becomes_an_error_status_and_the_error_state() {
     let mut cap = Captured::default();
     let cb = fmi2_callbacks(&mut cap);
     let guid = t::description().guid();
+    // SAFETY: in-process calls of this test binary's FMI functions: the instance is live (or freed, which the registry rejects) and every other pointer is null or a live local of the given length.
     let c: *mut c_void = unsafe {
         fmi2Instantiate(
             cstr("p").as_ptr(),
@@ -52,6 +53,7 @@ fn panic_becomes_an_error_status_and_the_error_state() {
             0,
         )
     };
+    // SAFETY: in-process calls of this test binary's FMI functions: the instance is live (or freed, which the registry rejects) and every other pointer is null or a live local of the given length.
     unsafe {
         assert_eq!(fmi2EnterInitializationMode(c), 0);
         assert_eq!(fmi2ExitInitializationMode(c), 0);
@@ -77,6 +79,7 @@ fn get_fmu_state_is_refused_when_the_model_cannot_copy_itself() {
     let mut cap = Captured::default();
     let cb = fmi2_callbacks(&mut cap);
     let guid = t::description().guid();
+    // SAFETY: in-process calls of this test binary's FMI functions: the instance is live (or freed, which the registry rejects) and every other pointer is null or a live local of the given length.
     let c = unsafe {
         fmi2Instantiate(
             cstr("p").as_ptr(),
@@ -88,6 +91,7 @@ fn get_fmu_state_is_refused_when_the_model_cannot_copy_itself() {
             0,
         )
     };
+    // SAFETY: in-process calls of this test binary's FMI functions: the instance is live (or freed, which the registry rejects) and every other pointer is null or a live local of the given length.
     unsafe {
         assert_eq!(fmi2EnterInitializationMode(c), 0);
         assert_eq!(fmi2ExitInitializationMode(c), 0);

@@ -54,6 +54,7 @@ fn random_fmi2_sequences_never_crash() {
             } else {
                 guid.clone()
             };
+            // SAFETY: in-process calls of this test binary's FMI functions: the instance is live (or freed, which the registry rejects) and every other pointer is null or a live local of the given length.
             let c = unsafe {
                 fmi2Instantiate(
                     cstr("r").as_ptr(),
@@ -74,6 +75,7 @@ fn random_fmi2_sequences_never_crash() {
         let k = r.below(handles.len() as u64) as usize;
         let c = handles[k];
         let vr = random_vr(&mut r);
+        // SAFETY: in-process calls of this test binary's FMI functions: the instance is live (or freed, which the registry rejects) and every other pointer is null or a live local of the given length.
         let s = unsafe {
             match r.below(22) {
                 0 => fmi2SetupExperiment(c, 0, 0.0, 0.0, r.below(2) as c_int, 10.0),
@@ -155,16 +157,20 @@ fn random_fmi2_sequences_never_crash() {
         // Restore a known time when the FMU's own time is not tracked (after rollback).
         if s == 0 {
             let mut now = 0.0;
+            // SAFETY: in-process calls of this test binary's FMI functions: the instance is live (or freed, which the registry rejects) and every other pointer is null or a live local of the given length.
             if unsafe { fmi2GetReal(c, &0, 1, &mut now) } == 0 {
                 times[k] = now;
             }
         }
     }
     for c in handles {
+        // SAFETY: in-process calls of this test binary's FMI functions: the instance is live (or freed, which the registry rejects) and every other pointer is null or a live local of the given length.
         unsafe { fmi2FreeInstance(c) };
     }
     // A clean sequence still works after all that.
+    // SAFETY: in-process calls of this test binary's FMI functions: the instance is live (or freed, which the registry rejects) and every other pointer is null or a live local of the given length.
     let c = unsafe { fmi2Instantiate(cstr("ok").as_ptr(), 1, guid.as_ptr(), null(), &*cb, 0, 0) };
+    // SAFETY: in-process calls of this test binary's FMI functions: the instance is live (or freed, which the registry rejects) and every other pointer is null or a live local of the given length.
     unsafe {
         assert_eq!(fmi2EnterInitializationMode(c), 0);
         assert_eq!(fmi2ExitInitializationMode(c), 0);
@@ -187,6 +193,7 @@ fn random_fmi3_sequences_never_crash() {
     let mut handles: Vec<*mut c_void> = Vec::new();
     for _ in 0..40_000 {
         if handles.is_empty() || r.below(60) == 0 {
+            // SAFETY: in-process calls of this test binary's FMI functions: the instance is live (or freed, which the registry rejects) and every other pointer is null or a live local of the given length.
             let i = unsafe {
                 fmi3InstantiateCoSimulation(
                     cstr("r3").as_ptr(),
@@ -219,6 +226,7 @@ fn random_fmi3_sequences_never_crash() {
         };
         let vrs = [vr, random_vr(&mut r), random_vr(&mut r)];
         let mut buf = [0u64; 4];
+        // SAFETY: in-process calls of this test binary's FMI functions: the instance is live (or freed, which the registry rejects) and every other pointer is null or a live local of the given length.
         let s = unsafe {
             match r.below(16) {
                 0 => fmi3EnterInitializationMode(
@@ -285,6 +293,7 @@ fn random_fmi3_sequences_never_crash() {
         assert!(valid(s), "status {s}");
     }
     for i in handles {
+        // SAFETY: in-process calls of this test binary's FMI functions: the instance is live (or freed, which the registry rejects) and every other pointer is null or a live local of the given length.
         unsafe { fmi3FreeInstance(i) };
     }
     assert!(cap.errors() > 1000);

@@ -123,6 +123,7 @@ fn energy_outputs_close_the_balance() {
     f.enter_init();
     let on = 1;
     assert_eq!(
+        // SAFETY: in-process calls of this test binary's FMI functions: the instance is live (or freed, which the registry rejects) and every other pointer is null or a live local of the given length.
         unsafe { fmi2SetBoolean(f.0, &t::ENERGY_OUTPUTS, 1, &on) },
         0
     );
@@ -153,16 +154,19 @@ fn fmu_state_rollback_reproduces_the_outputs() {
         assert_eq!(f.step(i as f64 * 1e-3, 1e-3), 0);
     }
     let mut s = null_mut();
+    // SAFETY: in-process calls of this test binary's FMI functions: the instance is live (or freed, which the registry rejects) and every other pointer is null or a live local of the given length.
     assert_eq!(unsafe { fmi2GetFMUstate(f.0, &mut s) }, 0);
     for i in 20..60 {
         assert_eq!(f.step(i as f64 * 1e-3, 1e-3), 0);
     }
     let after = (f.real(t::Z), f.real(t::PSI_C), f.real(t::FZ_C));
+    // SAFETY: in-process calls of this test binary's FMI functions: the instance is live (or freed, which the registry rejects) and every other pointer is null or a live local of the given length.
     assert_eq!(unsafe { fmi2SetFMUstate(f.0, s) }, 0);
     for i in 20..60 {
         assert_eq!(f.step(i as f64 * 1e-3, 1e-3), 0);
     }
     assert_eq!((f.real(t::Z), f.real(t::PSI_C), f.real(t::FZ_C)), after);
+    // SAFETY: in-process calls of this test binary's FMI functions: the instance is live (or freed, which the registry rejects) and every other pointer is null or a live local of the given length.
     assert_eq!(unsafe { fmi2FreeFMUstate(f.0, &mut s) }, 0);
 }
 

@@ -24,6 +24,7 @@ fn instantiate() -> Fmu {
 #[test]
 fn the_wrench_is_the_librarys_at_the_step_end() {
     let f = instantiate();
+    // SAFETY: in-process calls of this test binary's FMI functions: the instance is live (or freed, which the registry rejects) and every other pointer is null or a live local of the given length.
     assert_eq!(unsafe { fmi2ExitInitializationMode(f.0) }, 0);
     let leg = PatientLeg::new(LegParams::patient()).unwrap();
     let x = Pose::new(0.002, 0.748, 0.01, -0.12);
@@ -34,6 +35,7 @@ fn the_wrench_is_the_librarys_at_the_step_end() {
     }
     for k in 0..1200 {
         let time = k as f64 * 0.01;
+        // SAFETY: in-process calls of this test binary's FMI functions: the instance is live (or freed, which the registry rejects) and every other pointer is null or a live local of the given length.
         assert_eq!(unsafe { fmi2DoStep(f.0, time, 0.01, 1) }, 0);
         let expect = leg.wrench(time + 0.01, &x, &xd);
         for i in 0..4 {
@@ -55,12 +57,16 @@ fn effort_scale_scales_the_pushes_and_a_bad_count_fails() {
     let f = instantiate();
     let vr = t::EFFORT_SCALE;
     assert_eq!(f.set(vr, 0.5), 0);
+    // SAFETY: in-process calls of this test binary's FMI functions: the instance is live (or freed, which the registry rejects) and every other pointer is null or a live local of the given length.
     assert_eq!(unsafe { fmi2ExitInitializationMode(f.0) }, 0);
+    // SAFETY: in-process calls of this test binary's FMI functions: the instance is live (or freed, which the registry rejects) and every other pointer is null or a live local of the given length.
     assert_eq!(unsafe { fmi2DoStep(f.0, 0.0, 12.0, 1) }, 0);
     assert_eq!(f.real(t::MZ_VOLUNTARY), 0.5 * plant::leg::PATIENT_PUSH_MZ);
 
     let f = instantiate();
     let n = 9;
+    // SAFETY: in-process calls of this test binary's FMI functions: the instance is live (or freed, which the registry rejects) and every other pointer is null or a live local of the given length.
     assert_eq!(unsafe { fmi2SetInteger(f.0, &t::PUSH_COUNT, 1, &n) }, 0);
+    // SAFETY: in-process calls of this test binary's FMI functions: the instance is live (or freed, which the registry rejects) and every other pointer is null or a live local of the given length.
     assert_ne!(unsafe { fmi2ExitInitializationMode(f.0) }, 0);
 }

@@ -193,6 +193,7 @@ macro_rules! entry {
         let p = if tbl.is_null() {
             std::ptr::null()
         } else {
+            // SAFETY: a non-null table of bdaqctrl.h has an entry at $index.
             unsafe { *tbl.add($index) }
         };
         if p.is_null() {
@@ -202,6 +203,7 @@ macro_rules! entry {
                 function: $fname,
             });
         }
+        // SAFETY: the entry is the function $fname, of signature $sig per bdaqctrl.h.
         unsafe { std::mem::transmute::<DaqFn, $sig>(p) }
     }};
 }
@@ -433,8 +435,8 @@ impl Api {
             "UdCounterCtrl_setChannelCount",
             unsafe extern "C" fn(*mut c_void, i32) -> u32
         );
-        // SAFETY: obj is a UdCounterCtrl.
         Self::check(
+            // SAFETY: obj is a UdCounterCtrl.
             unsafe { s(obj.0, start) },
             "UdCounterCtrl_setChannelStart",
             device,
@@ -545,8 +547,8 @@ impl Api {
             unsafe extern "C" fn(*mut c_void, i32, i32, *mut u8) -> u32
         );
         let mut v = 0u8;
-        // SAFETY: v outlives the call.
         Self::check(
+            // SAFETY: v outlives the call.
             unsafe { f(obj.0, port, bit, &mut v) },
             "InstantDiCtrl_ReadBit",
             device,

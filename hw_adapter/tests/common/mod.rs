@@ -83,6 +83,7 @@ impl Fake {
         f
     }
     fn call0(&self, name: &str) {
+        // SAFETY: the stand-in vendor library built for the tests; the symbol has exactly this C signature in its source.
         unsafe {
             self.lib
                 .get::<unsafe extern "C" fn()>(name.as_bytes())
@@ -90,6 +91,7 @@ impl Fake {
         }
     }
     pub fn set_count(&self, ch: i32, v: i32) {
+        // SAFETY: the stand-in vendor library built for the tests; the symbol has exactly this C signature in its source.
         unsafe {
             self.lib
                 .get::<unsafe extern "C" fn(i32, i32)>(b"fake_set_count")
@@ -97,6 +99,7 @@ impl Fake {
         }
     }
     pub fn fail_read(&self, code: u32) {
+        // SAFETY: the stand-in vendor library built for the tests; the symbol has exactly this C signature in its source.
         unsafe {
             self.lib
                 .get::<unsafe extern "C" fn(u32)>(b"fake_fail_read")
@@ -104,6 +107,7 @@ impl Fake {
         }
     }
     pub fn fail_write(&self, code: u32) {
+        // SAFETY: the stand-in vendor library built for the tests; the symbol has exactly this C signature in its source.
         unsafe {
             self.lib
                 .get::<unsafe extern "C" fn(u32)>(b"fake_fail_write")
@@ -111,6 +115,7 @@ impl Fake {
         }
     }
     pub fn ao_volts(&self, ch: i32) -> f64 {
+        // SAFETY: the stand-in vendor library built for the tests; the symbol has exactly this C signature in its source.
         unsafe {
             self.lib
                 .get::<unsafe extern "C" fn(i32) -> f64>(b"fake_ao_volts")
@@ -118,6 +123,7 @@ impl Fake {
         }
     }
     pub fn value_range(&self, ch: i32) -> i32 {
+        // SAFETY: the stand-in vendor library built for the tests; the symbol has exactly this C signature in its source.
         unsafe {
             self.lib
                 .get::<unsafe extern "C" fn(i32) -> i32>(b"fake_value_range")
@@ -125,6 +131,7 @@ impl Fake {
         }
     }
     pub fn counting_type(&self, ch: i32) -> i32 {
+        // SAFETY: the stand-in vendor library built for the tests; the symbol has exactly this C signature in its source.
         unsafe {
             self.lib
                 .get::<unsafe extern "C" fn(i32) -> i32>(b"fake_counting_type")
@@ -132,6 +139,7 @@ impl Fake {
         }
     }
     pub fn ao_writes(&self) -> i64 {
+        // SAFETY: the stand-in vendor library built for the tests; the symbol has exactly this C signature in its source.
         unsafe {
             self.lib
                 .get::<unsafe extern "C" fn() -> i64>(b"fake_ao_writes")
@@ -139,6 +147,7 @@ impl Fake {
         }
     }
     pub fn value_resets(&self) -> i32 {
+        // SAFETY: the stand-in vendor library built for the tests; the symbol has exactly this C signature in its source.
         unsafe {
             self.lib
                 .get::<unsafe extern "C" fn() -> i32>(b"fake_value_resets")
@@ -146,6 +155,7 @@ impl Fake {
         }
     }
     pub fn open_objects(&self) -> i32 {
+        // SAFETY: the stand-in vendor library built for the tests; the symbol has exactly this C signature in its source.
         unsafe {
             self.lib
                 .get::<unsafe extern "C" fn() -> i32>(b"fake_open_objects")
@@ -153,6 +163,7 @@ impl Fake {
         }
     }
     pub fn set_di(&self, level: u8) {
+        // SAFETY: the stand-in vendor library built for the tests; the symbol has exactly this C signature in its source.
         unsafe {
             self.lib
                 .get::<unsafe extern "C" fn(u8)>(b"fake_set_di")

@@ -31,6 +31,7 @@ impl Fmu {
         });
         let guid = CString::new(M::description().guid()).unwrap();
         let name = CString::new(name).unwrap();
+        // SAFETY: in-process calls of this test binary's FMI functions: the instance is live (or freed, which the registry rejects) and every other pointer is null or a live local of the given length.
         let c = unsafe { fmi2Instantiate(name.as_ptr(), 1, guid.as_ptr(), null(), &*cb, 0, 0) };
         assert!(!c.is_null());
         Fmu(c, cb)
@@ -38,6 +39,7 @@ impl Fmu {
 
     /// SetupExperiment from t = 0 without stop time, then initialization mode.
     pub fn enter_init(&self) {
+        // SAFETY: in-process calls of this test binary's FMI functions: the instance is live (or freed, which the registry rejects) and every other pointer is null or a live local of the given length.
         unsafe {
             assert_eq!(fmi2SetupExperiment(self.0, 0, 0.0, 0.0, 0, 0.0), 0);
             assert_eq!(fmi2EnterInitializationMode(self.0), 0);
@@ -45,6 +47,7 @@ impl Fmu {
     }
 
     pub fn exit_init(&self) -> c_int {
+        // SAFETY: in-process calls of this test binary's FMI functions: the instance is live (or freed, which the registry rejects) and every other pointer is null or a live local of the given length.
         unsafe { fmi2ExitInitializationMode(self.0) }
     }
 
@@ -55,28 +58,33 @@ impl Fmu {
     }
 
     pub fn set(&self, vr: u32, x: f64) -> c_int {
+        // SAFETY: in-process calls of this test binary's FMI functions: the instance is live (or freed, which the registry rejects) and every other pointer is null or a live local of the given length.
         unsafe { fmi2SetReal(self.0, &vr, 1, &x) }
     }
 
     pub fn real(&self, vr: u32) -> f64 {
         let mut x = f64::NAN;
+        // SAFETY: in-process calls of this test binary's FMI functions: the instance is live (or freed, which the registry rejects) and every other pointer is null or a live local of the given length.
         assert_eq!(unsafe { fmi2GetReal(self.0, &vr, 1, &mut x) }, 0);
         x
     }
 
     pub fn int(&self, vr: u32) -> i32 {
         let mut x = -1;
+        // SAFETY: in-process calls of this test binary's FMI functions: the instance is live (or freed, which the registry rejects) and every other pointer is null or a live local of the given length.
         assert_eq!(unsafe { fmi2GetInteger(self.0, &vr, 1, &mut x) }, 0);
         x
     }
 
     pub fn step(&self, t: f64, h: f64) -> c_int {
+        // SAFETY: in-process calls of this test binary's FMI functions: the instance is live (or freed, which the registry rejects) and every other pointer is null or a live local of the given length.
         unsafe { fmi2DoStep(self.0, t, h, 1) }
     }
 }
 
 impl Drop for Fmu {
     fn drop(&mut self) {
+        // SAFETY: in-process calls of this test binary's FMI functions: the instance is live (or freed, which the registry rejects) and every other pointer is null or a live local of the given length.
         unsafe { fmi2FreeInstance(self.0) };
     }
 }

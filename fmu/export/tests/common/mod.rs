@@ -26,6 +26,7 @@ unsafe fn text(p: *const c_char) -> String {
     if p.is_null() {
         String::new()
     } else {
+        // SAFETY: the caller's contract: `p` is a NUL-terminated string.
         unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned()
     }
 }
@@ -43,10 +44,13 @@ unsafe extern "C" fn fmi2_logger_fixed(
     format: *const c_char,
     arg: *const c_char,
 ) {
+    // SAFETY: `env` is the test's `Captured`, given as the instance environment; it outlives the instance.
     let cap = unsafe { &mut *(env as *mut Captured) };
+    // SAFETY: the layer passes NUL-terminated strings that are valid during the callback.
     let fmt = unsafe { text(format) };
     assert_eq!(fmt, "%s", "the layer must pass its text as a %s argument");
     cap.messages
+        // SAFETY: the layer passes NUL-terminated strings that are valid during the callback.
         .push((status, unsafe { text(category) }, unsafe { text(arg) }));
 }
 
@@ -76,8 +80,10 @@ pub unsafe extern "C" fn fmi3_logger(
     category: *const c_char,
     message: *const c_char,
 ) {
+    // SAFETY: `env` is the test's `Captured`, given as the instance environment; it outlives the instance.
     let cap = unsafe { &mut *(env as *mut Captured) };
     cap.messages
+        // SAFETY: the layer passes NUL-terminated strings that are valid during the callback.
         .push((status, unsafe { text(category) }, unsafe { text(message) }));
 }
 
