@@ -35,6 +35,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             "--steps" => steps = args.next().ok_or("--steps N")?.parse()?,
             "--repeat" => repeat = args.next().ok_or("--repeat R")?.parse()?,
             "--python" => python = PathBuf::from(args.next().ok_or("--python PATH")?),
+            // `cargo bench` passes it to every bench binary.
+            "--bench" => {}
             other => return Err(format!("unknown argument {other}").into()),
         }
     }
