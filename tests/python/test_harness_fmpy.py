@@ -65,6 +65,7 @@ CASES = [
     ("CResource3", 1.0, 0.5, {}),
     ("CFeedthrough2", 1.0, 0.1, {"real_in": 1.5, "int_in": 3, "bool_in": True, "gain": 2.0}),
     ("CFeedthrough3", 1.0, 0.1, {"float64_in": 1.5, "int8_in": -3, "uint64_in": 7, "boolean_in": True}),
+    ("CDahlquist3", 10.0, 0.1, {"k": 0.7}),
 ]
 
 
@@ -108,3 +109,19 @@ def test_failed_run_keeps_rows(built, harness_bin, tmp_path):
     assert "CSource2" in proc.stderr and "fmi2DoStep" in proc.stderr
     rows = np.genfromtxt(out, delimiter=",", names=True)
     np.testing.assert_allclose(rows["time"], [0.0, 0.1, 0.2, 0.3], atol=1e-12)
+
+
+def test_int64_values_are_recorded_exactly_as_fmpy_records_them(built, harness_bin, tmp_path):
+    fmu = built / "CFeedthrough3.fmu"
+    start = {"int64_in": 9007199254740993, "uint64_in": 9223372036854775807}
+    ref = simulate_fmu(str(fmu), stop_time=0.2, output_interval=0.1, start_values=start)
+    out = tmp_path / "ints.csv"
+    sets = [a for k, v in start.items() for a in ("--set", f"{k}={v}")]
+    proc = subprocess.run(
+        [str(harness_bin), "run", str(fmu), "--stop-time", "0.2", "--step", "0.1", "--outputs", "int64_out,uint64_out", "--output", str(out), *sets],
+        capture_output=True, text=True,
+    )
+    assert proc.returncode == 0, proc.stderr
+    rows = [line.split(",") for line in out.read_text().splitlines()[1:]]
+    assert [int(r[1]) for r in rows] == [int(v) for v in ref["int64_out"]] == [9007199254740993] * 3
+    assert [int(r[2]) for r in rows] == [int(v) for v in ref["uint64_out"]] == [9223372036854775807] * 3
