@@ -1,7 +1,10 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="AdmittanceController" instantiationToken="{1d1e641f-d9a6-f972-9b6c-bb1889459cc7}" description="Complemented admittance controller of the 3UPS+RPU knee rehabilitation robot: admittance model, Type II singularity avoidance (Algorithms 1 and 2), PD+G and drive volts; one control cycle per t_s" author="knee-rehab project" version="0.1.0" license="MIT OR Apache-2.0" generationTool="knee-rehab model_description 0.1.0" generationDateAndTime="2026-12-13T00:00:00Z" variableNamingConvention="flat">
+<fmiModelDescription fmiVersion="3.0" modelName="AdmittanceController" instantiationToken="{7f46a3ca-c212-e8a9-0c71-7e6f7ba55e10}" description="Complemented admittance controller of the 3UPS+RPU knee rehabilitation robot: admittance model, Type II singularity avoidance (Algorithms 1 and 2), PD+G and drive volts; one control cycle per t_s" author="knee-rehab project" version="0.1.0" license="MIT OR Apache-2.0" generationTool="knee-rehab model_description 0.1.0" generationDateAndTime="2026-12-13T00:00:00Z" variableNamingConvention="flat">
   <CoSimulation modelIdentifier="AdmittanceController" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="false" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" providesPerElementDependencies="false" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="0" providesIntermediateUpdate="false" mightReturnEarlyFromDoStep="false" canReturnEarlyAfterIntermediateUpdate="false" hasEventMode="false" providesEvaluateDiscreteStates="false"/>
   <UnitDefinitions>
+    <Unit name="1/s">
+      <BaseUnit s="-1"/>
+    </Unit>
     <Unit name="N">
       <BaseUnit kg="1" m="1" s="-2"/>
     </Unit>
@@ -79,6 +82,7 @@
     <Float64 name="q2_c" valueReference="18" description="Measured length of actuator 2 (q23, encoder)" causality="input" variability="continuous" unit="m" start="0.8011153528619435"/>
     <Float64 name="q3_c" valueReference="19" description="Measured length of actuator 3 (q33, encoder)" causality="input" variability="continuous" unit="m" start="0.7952986860293434"/>
     <Float64 name="q4_c" valueReference="20" description="Measured length of actuator 4 (q42, encoder)" causality="input" variability="continuous" unit="m" start="0.75"/>
+    <Boolean name="ft_tare" valueReference="21" description="Tare: on a rising edge the cycle captures the offset that makes its conditioned wrench zero" causality="input" variability="discrete" start="false"/>
     <Float64 name="x_a" valueReference="101" description="Admittance-adapted pose X_a = X_r + DeltaX: x" causality="output" variability="discrete" initial="calculated" unit="m"/>
     <Float64 name="z_a" valueReference="102" description="Admittance-adapted pose X_a: z" causality="output" variability="discrete" initial="calculated" unit="m"/>
     <Float64 name="theta_a" valueReference="103" description="Admittance-adapted pose X_a: theta" causality="output" variability="discrete" initial="calculated" unit="rad" displayUnit="deg"/>
@@ -119,7 +123,12 @@
     <Float64 name="tau_g4" valueReference="138" description="Gravity-compensation force used in tau4" causality="output" variability="discrete" initial="calculated" unit="N"/>
     <Int32 name="minPair_a" valueReference="139" description="Row of M_pa (1..6) behind minOmega_a" causality="output" variability="discrete" initial="calculated"/>
     <Boolean name="u_saturated" valueReference="140" description="At least one drive voltage was clipped to +-u_max this cycle" causality="output" variability="discrete" initial="calculated"/>
-    <Int32 name="cycles" valueReference="141" description="Control cycles completed since initialization" causality="output" variability="discrete" initial="calculated"/>
+    <Int32 name="cycles" valueReference="141" description="Number of the control cycle the outputs come from (1: the cycle at the start time, shown from initialization on)" causality="output" variability="discrete" initial="calculated"/>
+    <Float64 name="Fx_cond" valueReference="142" description="Measured wrench after the conditioning (filter, bias, tare, end-effector weight), before the dead zone" causality="output" variability="discrete" initial="calculated" unit="N"/>
+    <Float64 name="Fz_cond" valueReference="143" description="Measured wrench after the conditioning (filter, bias, tare, end-effector weight), before the dead zone" causality="output" variability="discrete" initial="calculated" unit="N"/>
+    <Float64 name="My_cond" valueReference="144" description="Measured wrench after the conditioning (filter, bias, tare, end-effector weight), before the dead zone" causality="output" variability="discrete" initial="calculated" unit="N.m"/>
+    <Float64 name="Mz_cond" valueReference="145" description="Measured wrench after the conditioning (filter, bias, tare, end-effector weight), before the dead zone" causality="output" variability="discrete" initial="calculated" unit="N.m"/>
+    <Boolean name="wrench_saturated" valueReference="146" description="The conditioned wrench is beyond wrench_limit_force or wrench_limit_moment: the admittance holds instead of integrating" causality="output" variability="discrete" initial="calculated"/>
     <Float64 name="R1" valueReference="201" description="Geometry (RParam): base joint of limb 1 at A0 = (-R1, 0, 0)" causality="parameter" variability="fixed" initial="exact" unit="m" start="0.3"/>
     <Float64 name="R2" valueReference="202" description="Geometry (RParam): radius of base joint B0 of limb 2 (angle beta_FD)" causality="parameter" variability="fixed" initial="exact" unit="m" start="0.3"/>
     <Float64 name="R3" valueReference="203" description="Geometry (RParam): radius of base joint C0 of limb 3 (angle beta_FI)" causality="parameter" variability="fixed" initial="exact" unit="m" start="0.3"/>
@@ -176,6 +185,33 @@
     <Float64 name="deadZone_My" valueReference="332" description="Dead zone half-width on My_c" causality="parameter" variability="tunable" initial="exact" unit="N.m" min="0.0" start="0.0"/>
     <Float64 name="deadZone_Mz" valueReference="333" description="Dead zone half-width on Mz_c" causality="parameter" variability="tunable" initial="exact" unit="N.m" min="0.0" start="0.0"/>
     <Boolean name="ext_pin_gate_c" valueReference="334" description="Not in the paper (default false): also gate the admittance while minOmega_c &lt;= Omega_lim" causality="parameter" variability="tunable" initial="exact" start="false"/>
+    <Float64 name="wrench_cutoff_Fx" valueReference="335" description="Cutoff (Hz) of the first-order low-pass on this component of F_c; 0: no filter" causality="parameter" variability="tunable" initial="exact" unit="1/s" min="0.0" start="0.0"/>
+    <Float64 name="wrench_cutoff_Fz" valueReference="336" description="Cutoff (Hz) of the first-order low-pass on this component of F_c; 0: no filter" causality="parameter" variability="tunable" initial="exact" unit="1/s" min="0.0" start="0.0"/>
+    <Float64 name="wrench_cutoff_My" valueReference="337" description="Cutoff (Hz) of the first-order low-pass on this component of F_c; 0: no filter" causality="parameter" variability="tunable" initial="exact" unit="1/s" min="0.0" start="0.0"/>
+    <Float64 name="wrench_cutoff_Mz" valueReference="338" description="Cutoff (Hz) of the first-order low-pass on this component of F_c; 0: no filter" causality="parameter" variability="tunable" initial="exact" unit="1/s" min="0.0" start="0.0"/>
+    <Float64 name="ft_bias_Fx" valueReference="339" description="Bias subtracted from this component of F_c (before the tare offset)" causality="parameter" variability="tunable" initial="exact" unit="N" start="0.0"/>
+    <Float64 name="ft_bias_Fz" valueReference="340" description="Bias subtracted from this component of F_c (before the tare offset)" causality="parameter" variability="tunable" initial="exact" unit="N" start="0.0"/>
+    <Float64 name="ft_bias_My" valueReference="341" description="Bias subtracted from this component of F_c (before the tare offset)" causality="parameter" variability="tunable" initial="exact" unit="N.m" start="0.0"/>
+    <Float64 name="ft_bias_Mz" valueReference="342" description="Bias subtracted from this component of F_c (before the tare offset)" causality="parameter" variability="tunable" initial="exact" unit="N.m" start="0.0"/>
+    <Float64 name="ee_mass" valueReference="343" description="Mass of the end effector after the F/T sensor (foot plate), removed from F_c at the measured pose; 0: none" causality="parameter" variability="tunable" initial="exact" unit="kg" min="0.0" max="50.0" start="0.0"/>
+    <Float64 name="ee_com_x" valueReference="344" description="End effector after the F/T sensor: centre of mass in the sensor frame" causality="parameter" variability="tunable" initial="exact" unit="m" min="-2.0" max="2.0" start="0.0"/>
+    <Float64 name="ee_com_y" valueReference="345" description="End effector after the F/T sensor: centre of mass in the sensor frame" causality="parameter" variability="tunable" initial="exact" unit="m" min="-2.0" max="2.0" start="0.0"/>
+    <Float64 name="ee_com_z" valueReference="346" description="End effector after the F/T sensor: centre of mass in the sensor frame" causality="parameter" variability="tunable" initial="exact" unit="m" min="-2.0" max="2.0" start="0.0"/>
+    <Float64 name="ft_origin_x" valueReference="347" description="Origin of the F/T sensor frame in the platform (mobile) frame" causality="parameter" variability="tunable" initial="exact" unit="m" min="-2.0" max="2.0" start="0.0"/>
+    <Float64 name="ft_origin_y" valueReference="348" description="Origin of the F/T sensor frame in the platform (mobile) frame" causality="parameter" variability="tunable" initial="exact" unit="m" min="-2.0" max="2.0" start="0.0"/>
+    <Float64 name="ft_origin_z" valueReference="349" description="Origin of the F/T sensor frame in the platform (mobile) frame" causality="parameter" variability="tunable" initial="exact" unit="m" min="-2.0" max="2.0" start="0.0"/>
+    <Float64 name="ft_roll" valueReference="350" description="Orientation of the F/T sensor frame on the platform: R_s = Rz(yaw) Ry(pitch) Rx(roll)" causality="parameter" variability="tunable" initial="exact" unit="rad" displayUnit="deg" min="-3.141592653589793" max="3.141592653589793" start="0.0"/>
+    <Float64 name="ft_pitch" valueReference="351" description="Orientation of the F/T sensor frame on the platform: R_s = Rz(yaw) Ry(pitch) Rx(roll)" causality="parameter" variability="tunable" initial="exact" unit="rad" displayUnit="deg" min="-3.141592653589793" max="3.141592653589793" start="0.0"/>
+    <Float64 name="ft_yaw" valueReference="352" description="Orientation of the F/T sensor frame on the platform: R_s = Rz(yaw) Ry(pitch) Rx(roll)" causality="parameter" variability="tunable" initial="exact" unit="rad" displayUnit="deg" min="-3.141592653589793" max="3.141592653589793" start="0.0"/>
+    <Float64 name="wrench_limit_force" valueReference="353" description="Admittance saturation: beyond this |(Fx, Fz)| of the conditioned wrench the admittance holds; 0: no limit" causality="parameter" variability="tunable" initial="exact" unit="N" min="0.0" start="0.0"/>
+    <Float64 name="wrench_limit_moment" valueReference="354" description="Admittance saturation: beyond this |(My, Mz)| of the conditioned wrench the admittance holds; 0: no limit" causality="parameter" variability="tunable" initial="exact" unit="N.m" min="0.0" start="0.0"/>
+    <Boolean name="selected_x" valueReference="355" description="Admittance acts on this axis; false: e_F = 0 on it, so at rest X_a = X_r there" causality="parameter" variability="tunable" initial="exact" start="true"/>
+    <Boolean name="selected_z" valueReference="356" description="Admittance acts on this axis; false: e_F = 0 on it, so at rest X_a = X_r there" causality="parameter" variability="tunable" initial="exact" start="true"/>
+    <Boolean name="selected_theta" valueReference="357" description="Admittance acts on this axis; false: e_F = 0 on it, so at rest X_a = X_r there" causality="parameter" variability="tunable" initial="exact" start="true"/>
+    <Boolean name="selected_psi" valueReference="358" description="Admittance acts on this axis; false: e_F = 0 on it, so at rest X_a = X_r there" causality="parameter" variability="tunable" initial="exact" start="true"/>
+    <Int32 name="anti_chatter" valueReference="359" description="Not in the paper (default 0, the published Algorithm 1): 1 hysteresis (return only while minOmega_a &gt; Omega_lim + anti_chatter_band), 2 dwell (return only anti_chatter_dwell cycles after the last avoiding move)" causality="parameter" variability="tunable" initial="exact" start="0"/>
+    <Float64 name="anti_chatter_band" valueReference="360" description="Hysteresis band above Omega_lim of anti_chatter = 1" causality="parameter" variability="tunable" initial="exact" unit="deg" min="0.0" max="45.0" start="0.5"/>
+    <Int32 name="anti_chatter_dwell" valueReference="361" description="Dwell (cycles, 1..60000) of anti_chatter = 2" causality="parameter" variability="tunable" initial="exact" start="50"/>
   </ModelVariables>
   <ModelStructure>
     <Output valueReference="101" dependencies=""/>
@@ -219,46 +255,56 @@
     <Output valueReference="139" dependencies=""/>
     <Output valueReference="140" dependencies=""/>
     <Output valueReference="141" dependencies=""/>
-    <InitialUnknown valueReference="101" dependencies=""/>
-    <InitialUnknown valueReference="102" dependencies=""/>
-    <InitialUnknown valueReference="103" dependencies=""/>
-    <InitialUnknown valueReference="104" dependencies=""/>
-    <InitialUnknown valueReference="105" dependencies=""/>
-    <InitialUnknown valueReference="106" dependencies=""/>
-    <InitialUnknown valueReference="107" dependencies=""/>
-    <InitialUnknown valueReference="108" dependencies=""/>
-    <InitialUnknown valueReference="109" dependencies=""/>
-    <InitialUnknown valueReference="110" dependencies=""/>
-    <InitialUnknown valueReference="111" dependencies=""/>
-    <InitialUnknown valueReference="112" dependencies=""/>
-    <InitialUnknown valueReference="113" dependencies=""/>
-    <InitialUnknown valueReference="114" dependencies=""/>
-    <InitialUnknown valueReference="115" dependencies=""/>
-    <InitialUnknown valueReference="116" dependencies=""/>
-    <InitialUnknown valueReference="117" dependencies=""/>
-    <InitialUnknown valueReference="118" dependencies=""/>
-    <InitialUnknown valueReference="119" dependencies=""/>
-    <InitialUnknown valueReference="120" dependencies=""/>
-    <InitialUnknown valueReference="121" dependencies=""/>
-    <InitialUnknown valueReference="122" dependencies=""/>
-    <InitialUnknown valueReference="123" dependencies=""/>
-    <InitialUnknown valueReference="124" dependencies=""/>
-    <InitialUnknown valueReference="125" dependencies=""/>
-    <InitialUnknown valueReference="126" dependencies=""/>
-    <InitialUnknown valueReference="127" dependencies=""/>
-    <InitialUnknown valueReference="128" dependencies=""/>
-    <InitialUnknown valueReference="129" dependencies=""/>
-    <InitialUnknown valueReference="130" dependencies=""/>
-    <InitialUnknown valueReference="131" dependencies=""/>
-    <InitialUnknown valueReference="132" dependencies=""/>
-    <InitialUnknown valueReference="133" dependencies=""/>
-    <InitialUnknown valueReference="134" dependencies=""/>
-    <InitialUnknown valueReference="135" dependencies=""/>
-    <InitialUnknown valueReference="136" dependencies=""/>
-    <InitialUnknown valueReference="137" dependencies=""/>
-    <InitialUnknown valueReference="138" dependencies=""/>
-    <InitialUnknown valueReference="139" dependencies=""/>
-    <InitialUnknown valueReference="140" dependencies=""/>
-    <InitialUnknown valueReference="141" dependencies=""/>
+    <Output valueReference="142" dependencies=""/>
+    <Output valueReference="143" dependencies=""/>
+    <Output valueReference="144" dependencies=""/>
+    <Output valueReference="145" dependencies=""/>
+    <Output valueReference="146" dependencies=""/>
+    <InitialUnknown valueReference="101" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21"/>
+    <InitialUnknown valueReference="102" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21"/>
+    <InitialUnknown valueReference="103" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21"/>
+    <InitialUnknown valueReference="104" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21"/>
+    <InitialUnknown valueReference="105" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21"/>
+    <InitialUnknown valueReference="106" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21"/>
+    <InitialUnknown valueReference="107" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21"/>
+    <InitialUnknown valueReference="108" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21"/>
+    <InitialUnknown valueReference="109" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21"/>
+    <InitialUnknown valueReference="110" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21"/>
+    <InitialUnknown valueReference="111" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21"/>
+    <InitialUnknown valueReference="112" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21"/>
+    <InitialUnknown valueReference="113" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21"/>
+    <InitialUnknown valueReference="114" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21"/>
+    <InitialUnknown valueReference="115" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21"/>
+    <InitialUnknown valueReference="116" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21"/>
+    <InitialUnknown valueReference="117" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21"/>
+    <InitialUnknown valueReference="118" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21"/>
+    <InitialUnknown valueReference="119" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21"/>
+    <InitialUnknown valueReference="120" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21"/>
+    <InitialUnknown valueReference="121" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21"/>
+    <InitialUnknown valueReference="122" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21"/>
+    <InitialUnknown valueReference="123" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21"/>
+    <InitialUnknown valueReference="124" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21"/>
+    <InitialUnknown valueReference="125" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21"/>
+    <InitialUnknown valueReference="126" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21"/>
+    <InitialUnknown valueReference="127" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21"/>
+    <InitialUnknown valueReference="128" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21"/>
+    <InitialUnknown valueReference="129" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21"/>
+    <InitialUnknown valueReference="130" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21"/>
+    <InitialUnknown valueReference="131" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21"/>
+    <InitialUnknown valueReference="132" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21"/>
+    <InitialUnknown valueReference="133" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21"/>
+    <InitialUnknown valueReference="134" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21"/>
+    <InitialUnknown valueReference="135" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21"/>
+    <InitialUnknown valueReference="136" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21"/>
+    <InitialUnknown valueReference="137" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21"/>
+    <InitialUnknown valueReference="138" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21"/>
+    <InitialUnknown valueReference="139" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21"/>
+    <InitialUnknown valueReference="140" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21"/>
+    <InitialUnknown valueReference="141" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21"/>
+    <InitialUnknown valueReference="142" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21"/>
+    <InitialUnknown valueReference="143" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21"/>
+    <InitialUnknown valueReference="144" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21"/>
+    <InitialUnknown valueReference="145" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21"/>
+    <InitialUnknown valueReference="146" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21"/>
   </ModelStructure>
 </fmiModelDescription>

@@ -8,7 +8,9 @@
 //!   two rows per segment (FMPy's convention for a step at a repeated time),
 //!   so communication steps of 1, 10 and 50 ms all sample the same values.
 //! - `OUT_DIR/reference.csv`: `time = n * t_s` and every output after `n`
-//!   control cycles of `controller::Controller` with the default parameters.
+//!   control cycles of `controller::Controller` with the default parameters;
+//!   at `time = 0` the outputs `prime` shows for the first inputs (the FMU's
+//!   values after initialization).
 //!
 //! The scenario drives the measured pose toward the singularity (psi_c down
 //! to -24 deg, where Omega_24 falls below Omega_lim) while the limb pushes
@@ -70,7 +72,11 @@ fn input_value(name: &str, i: &Inputs) -> f64 {
             return arr[k];
         }
     }
-    panic!("unknown input {name}")
+    match name {
+        // The scenario takes no tare.
+        "ft_tare" => 0.0,
+        _ => panic!("unknown input {name}"),
+    }
 }
 
 /// An output by its FMU name, as text, from the library's struct.
@@ -84,6 +90,10 @@ fn output_value(name: &str, o: &Outputs) -> String {
         four(["tau1", "tau2", "tau3", "tau4"], &o.tau),
         four(["tau_g1", "tau_g2", "tau_g3", "tau_g4"], &o.tau_g),
         four(["u1", "u2", "u3", "u4"], &o.u),
+        four(
+            ["Fx_cond", "Fz_cond", "My_cond", "Mz_cond"],
+            &o.f_conditioned,
+        ),
     ];
     if let Some(x) = reals.into_iter().flatten().next() {
         return format!("{x:?}");
@@ -112,6 +122,7 @@ fn output_value(name: &str, o: &Outputs) -> String {
         "minPair_a" => o.min_pair_a.to_string(),
         "ext_pin" => u8::from(o.ext_pin).to_string(),
         "u_saturated" => u8::from(o.status.u_saturated).to_string(),
+        "wrench_saturated" => u8::from(o.status.wrench_saturated).to_string(),
         "cycles" => o.cycle.to_string(),
         _ => panic!("unknown output {name}"),
     }
@@ -149,7 +160,10 @@ fn main() {
         let _ = writeln!(csv, "{time:?},{}", cells.join(","));
     };
 
-    write_ref(&mut ref_csv, 0.0, controller.outputs());
+    let first = controller
+        .prime(&segment_inputs(&robot, 0))
+        .expect("scenario inputs are finite");
+    write_ref(&mut ref_csv, 0.0, first);
     let segments = (DURATION / SEGMENT).round() as usize;
     let cycles_per_segment = (SEGMENT / t_s).round() as usize;
     let mut n = 0usize;

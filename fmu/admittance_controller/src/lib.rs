@@ -12,8 +12,8 @@ pub use admittance_controller_table as table;
 use crate::table as t;
 use controller::robot::{Limits, RParam, Robot};
 use controller::{
-    AdmittanceModel, Controller, ExtPinGate, Inputs, Outputs, ParamError, Params, StepError,
-    Tunable,
+    AdmittanceModel, AntiChatter, AntiChatterMode, Controller, EndEffector, ExtPinGate, Inputs,
+    Outputs, ParamError, Params, StepError, Tunable, WrenchConditioning,
 };
 use fmu_export::sample_clock::SampleClock;
 use fmu_export::{Model, Values};
@@ -24,19 +24,27 @@ use thiserror::Error;
 pub enum ControllerFmuError {
     #[error("invalid parameter: {0}")]
     Param(#[from] ParamError),
+    #[error("anti_chatter = {0} is not one of 0 (off), 1 (hysteresis), 2 (dwell)")]
+    AntiChatterCode(i32),
+    #[error("anti_chatter_dwell = {0} is not a positive number of cycles")]
+    Dwell(i32),
+    #[error("the outputs at initialization: {0}")]
+    Prime(StepError),
     #[error("control cycle at t = {t}: {source}")]
     Step { t: f64, source: StepError },
 }
 
-/// The controller and its sample clock.
+/// The controller, its sample clock and the last value of the tare input
+/// (a rising edge takes the tare).
 #[derive(Clone, Debug)]
 pub struct AdmittanceControllerFmu {
     controller: Controller,
     clock: SampleClock,
+    tare_input: bool,
 }
 
 /// Structural and tunable parameters from the value store.
-pub fn params_from(values: &Values) -> Params {
+pub fn params_from(values: &Values) -> Result<Params, ControllerFmuError> {
     let geometry = RParam::from_array(values.reals(t::GEOMETRY_VRS));
     let limits = Limits {
         q_min: values.reals(t::Q_MIN_VRS),
@@ -44,16 +52,22 @@ pub fn params_from(values: &Values) -> Params {
         spherical_max: values.real(t::SPHERICAL_MAX),
         universal_max: values.real(t::UNIVERSAL_MAX),
     };
-    Params {
+    Ok(Params {
         robot: Robot::new(geometry, limits),
         t_s: values.real(t::T_S),
-        tunable: tunable_from(values),
-    }
+        tunable: tunable_from(values)?,
+    })
 }
 
 /// The tunable parameters from the value store.
-pub fn tunable_from(values: &Values) -> Tunable {
-    Tunable {
+pub fn tunable_from(values: &Values) -> Result<Tunable, ControllerFmuError> {
+    let code = values.integer(t::ANTI_CHATTER);
+    let dwell = values.integer(t::ANTI_CHATTER_DWELL);
+    let mut selected_axes = [true; 4];
+    for (sel, vr) in selected_axes.iter_mut().zip(t::SELECTED_VRS) {
+        *sel = values.boolean(vr);
+    }
+    Ok(Tunable {
         admittance: AdmittanceModel {
             m: values.reals(t::M_VRS),
             c: values.reals(t::C_VRS),
@@ -73,8 +87,26 @@ pub fn tunable_from(values: &Values) -> Tunable {
         derivative_filter_time: values.real(t::DERIVATIVE_FILTER_TIME),
         force_per_volt: values.reals(t::NV_VRS),
         u_max: values.real(t::U_MAX),
-        ..Tunable::default()
-    }
+        wrench: WrenchConditioning {
+            cutoff_hz: values.reals(t::WRENCH_CUTOFF_VRS),
+            bias: values.reals(t::FT_BIAS_VRS),
+            end_effector: EndEffector {
+                mass: values.real(t::EE_MASS),
+                com: values.reals(t::EE_COM_VRS),
+                sensor_origin: values.reals(t::FT_ORIGIN_VRS),
+                sensor_rpy: values.reals(t::FT_ANGLE_VRS),
+            },
+            force_limit: values.real(t::WRENCH_LIMIT_FORCE),
+            moment_limit: values.real(t::WRENCH_LIMIT_MOMENT),
+        },
+        selected_axes,
+        anti_chatter: AntiChatter {
+            mode: AntiChatterMode::from_code(code)
+                .ok_or(ControllerFmuError::AntiChatterCode(code))?,
+            band_deg: values.real(t::ANTI_CHATTER_BAND),
+            dwell_cycles: u32::try_from(dwell).map_err(|_| ControllerFmuError::Dwell(dwell))?,
+        },
+    })
 }
 
 /// The inputs of one cycle from the value store.
@@ -106,6 +138,8 @@ pub fn write_outputs(values: &mut Values, o: &Outputs) {
         values.set_integer(vr, d);
     }
     values.set_boolean(t::U_SATURATED, o.status.u_saturated);
+    values.set_reals(t::F_COND_VRS, o.f_conditioned);
+    values.set_boolean(t::WRENCH_SATURATED, o.status.wrench_saturated);
     values.set_integer(t::CYCLES, i32::try_from(o.cycle).unwrap_or(i32::MAX));
 }
 
@@ -116,14 +150,28 @@ impl Model for AdmittanceControllerFmu {
         t::description()
     }
 
+    /// Builds the controller and shows the cycle at the start time computed
+    /// from the start inputs (not committed: the first doStep runs it with
+    /// the inputs as they are then), so every output is a controller state
+    /// from initialization on.
     fn initialize(values: &mut Values, start_time: f64) -> Result<Self, ControllerFmuError> {
-        let params = params_from(values);
+        let params = params_from(values)?;
         let t_s = params.t_s;
-        let controller = Controller::new(params)?;
+        let mut controller = Controller::new(params)?;
+        // A tare asked for at initialization is taken by the first cycle
+        // (and shown by the outputs at initialization).
+        let tare_input = values.boolean(t::FT_TARE);
+        if tare_input {
+            controller.tare();
+        }
+        controller
+            .prime(&inputs_from(values))
+            .map_err(ControllerFmuError::Prime)?;
         write_outputs(values, controller.outputs());
         Ok(AdmittanceControllerFmu {
             controller,
             clock: SampleClock::new(start_time, t_s),
+            tare_input,
         })
     }
 
@@ -133,6 +181,11 @@ impl Model for AdmittanceControllerFmu {
             return Ok(());
         }
         let inputs = inputs_from(values);
+        let tare = values.boolean(t::FT_TARE);
+        if tare && !self.tare_input {
+            self.controller.tare();
+        }
+        self.tare_input = tare;
         while let Some(time) = self.clock.next_before(end) {
             self.controller
                 .step(&inputs)
@@ -144,7 +197,7 @@ impl Model for AdmittanceControllerFmu {
     }
 
     fn tunables_changed(&mut self, values: &Values) -> Result<(), ControllerFmuError> {
-        Ok(self.controller.set_tunable(tunable_from(values))?)
+        Ok(self.controller.set_tunable(tunable_from(values)?)?)
     }
 
     fn snapshot(&self) -> Option<Self> {

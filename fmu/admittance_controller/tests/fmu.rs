@@ -27,7 +27,7 @@ fn instantiate() -> Fmu {
 fn start_values_are_the_library_defaults() {
     let d = AdmittanceControllerFmu::description();
     let values = Values::from_description(&d);
-    assert_eq!(params_from(&values), Params::default());
+    assert_eq!(params_from(&values).unwrap(), Params::default());
 }
 
 #[test]
@@ -221,4 +221,119 @@ fn fmu_state_rollback_reproduces_the_outputs() {
     );
     // SAFETY: in-process calls of this test binary's FMI functions: the instance is live (or freed, which the registry rejects) and every other pointer is null or a live local of the given length.
     assert_eq!(unsafe { fmi2FreeFMUstate(f.0, &mut s) }, 0);
+}
+
+/// Every output's value: Reals and Integers as f64, Booleans as 0/1.
+fn outputs(f: &Fmu) -> Vec<(&'static str, f64)> {
+    use model_description::{Causality, VarType};
+    AdmittanceControllerFmu::description()
+        .variables
+        .iter()
+        .filter(|v| v.causality == Causality::Output)
+        .map(|v| {
+            let vr = v.value_reference;
+            let x = match v.var_type {
+                VarType::Real => f.real(vr),
+                VarType::Integer => f64::from(f.int(vr)),
+                VarType::Boolean => {
+                    let mut b = -1;
+                    assert_eq!(unsafe { fmi2GetBoolean(f.0, &vr, 1, &mut b) }, 0);
+                    f64::from(b)
+                }
+            };
+            (v.name, x)
+        })
+        .collect()
+}
+
+#[test]
+fn outputs_after_initialization_are_the_first_cycle() {
+    let f = instantiate();
+    f.enter_init();
+    let deg = std::f64::consts::PI / 180.0;
+    assert_eq!(f.set(t::PSI_C, -3.0 * deg), 0);
+    assert_eq!(f.set(t::MZ_C, 4.0), 0);
+    let q = controller::robot::Robot::paper()
+        .ik(&controller::robot::Pose::NEUTRAL)
+        .unwrap()
+        .q;
+    assert_eq!(f.set(t::Q2_C, q[1] - 0.01), 0);
+    assert_eq!(f.exit_init(), 0);
+    let at_init = outputs(&f);
+    let get = |name: &str| at_init.iter().find(|(n, _)| *n == name).unwrap().1;
+    // A controller state, not zeros: X_a = X_r, Omega of X_c, PD+G.
+    assert_eq!(get("z_a"), 0.75);
+    assert!(get("minOmega_a") > 2.0 && get("minOmega_c") > 2.0);
+    assert!(get("minOmega_c") < get("minOmega_a"), "X_c is rotated");
+    assert!(get("tau2").abs() > 100.0, "q2_c is off: the P term acts");
+    assert_eq!(get("ext_pin"), 1.0);
+    assert_eq!(get("Mz_cond"), 4.0);
+    // The first cycle (at t = 0, inputs unchanged) gives the same values.
+    assert_eq!(f.step(0.0, 0.01), 0);
+    assert_eq!(outputs(&f), at_init);
+    assert_eq!(f.int(t::CYCLES), 1);
+}
+
+#[test]
+fn a_refused_tunable_keeps_the_old_value_and_the_instance_runs() {
+    let f = instantiate();
+    assert_eq!(f.init(), 0);
+    assert_eq!(f.set(t::MZ_C, 5.0), 0);
+    assert_eq!(f.step(0.0, 0.01), 0);
+    // Inside the declared range but refused by the controller: m_x = c_x = 0
+    // is a static gain, a zero band is no hysteresis, Omega_lim = 0 no limit.
+    assert_eq!(f.set(t::M_X, 0.0), 0, "m = 0 with c > 0 is first order");
+    for (vr, bad, old) in [
+        (t::C_X, 0.0, 894.0),
+        (t::ANTI_CHATTER_BAND, 0.0, 0.5),
+        (t::OMEGA_LIM, 0.0, 2.0),
+    ] {
+        assert_eq!(f.set(vr, bad), 3, "vr {vr} refused");
+        assert_eq!(f.real(vr), old, "vr {vr}: the previous value is kept");
+    }
+    // Out of the declared range: refused before the model sees it.
+    assert_eq!(f.set(t::WRENCH_CUTOFF_FX, -1.0), 3);
+    assert_eq!(f.set(t::EE_MASS, f64::NAN), 3);
+    let code = 7;
+    assert_eq!(
+        unsafe { fmi2SetInteger(f.0, &t::ANTI_CHATTER, 1, &code) },
+        3,
+        "no such anti-chatter rule"
+    );
+    // Still usable, with the accepted values in force.
+    for i in 1..20 {
+        assert_eq!(f.step(i as f64 * 0.01, 0.01), 0);
+    }
+    assert_eq!(f.real(t::M_X), 0.0);
+    assert_eq!(f.int(t::CYCLES), 20);
+}
+
+#[test]
+fn a_gain_change_between_steps_acts_from_the_next_cycle() {
+    let a = instantiate();
+    let b = instantiate();
+    for f in [&a, &b] {
+        assert_eq!(f.init(), 0);
+        assert_eq!(f.set(t::Q4_C, f.real(t::Q4_A) - 1e-3), 0);
+        assert_eq!(f.set(t::MZ_C, 3.0), 0);
+    }
+    for i in 0..30 {
+        if i == 15 {
+            assert_eq!(a.set(t::KP4, 300_000.0), 0);
+        }
+        assert_eq!(a.step(i as f64 * 0.01, 0.01), 0);
+        assert_eq!(b.step(i as f64 * 0.01, 0.01), 0);
+        let (ta, tb) = (a.real(t::TAU4), b.real(t::TAU4));
+        if i < 15 {
+            assert_eq!(ta, tb, "step {i}");
+        } else {
+            let e = a.real(t::Q4_D) - (a.real(t::Q4_A) - 1e-3);
+            let want = tb + (300_000.0 - 255_168.2) * e;
+            assert!(
+                (ta - want).abs() < 1e-6 * want.abs(),
+                "step {i}: {ta} vs {want}"
+            );
+        }
+        assert_eq!(a.real(t::PSI_A), b.real(t::PSI_A));
+    }
 }

@@ -95,6 +95,11 @@ pub enum FmiError {
         value: String,
         reason: &'static str,
     },
+    #[error("{function}: value refused, the previous value is kept: {message}")]
+    Refused {
+        function: &'static str,
+        message: String,
+    },
     #[error("{function}: the model failed: {message}")]
     Model {
         function: &'static str,

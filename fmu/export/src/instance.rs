@@ -43,7 +43,6 @@ pub(crate) struct Snapshot<M> {
     start_time: f64,
     stop_time: Option<f64>,
     init_dirty: bool,
-    tunables_dirty: bool,
 }
 
 pub(crate) struct Instance<M: Model> {
@@ -51,14 +50,15 @@ pub(crate) struct Instance<M: Model> {
     pub(crate) log: Log,
     pub(crate) state: State,
     values: Values,
+    /// The values before a tunable change in step mode, put back if the
+    /// model refuses it (allocated once, so a change allocates nothing).
+    backup: Values,
     model: Option<M>,
     start_time: f64,
     stop_time: Option<f64>,
     /// An input or parameter changed in initialization mode since the model
     /// was last built from the values.
     init_dirty: bool,
-    /// A tunable parameter changed in step mode since the last step.
-    tunables_dirty: bool,
 }
 
 /// Relative tolerance for comparing a communication point with the FMU's
@@ -113,11 +113,11 @@ impl<M: Model> Instance<M> {
             log,
             state: State::Instantiated,
             values: table.start.clone(),
+            backup: table.start.clone(),
             model: None,
             start_time: 0.0,
             stop_time: None,
             init_dirty: true,
-            tunables_dirty: false,
         }
     }
 
@@ -201,7 +201,6 @@ impl<M: Model> Instance<M> {
     ) -> Result<(), FmiError> {
         self.require(function, Call::ExitInitializationMode)?;
         self.build_model(function)?;
-        self.tunables_dirty = false;
         self.state = State::StepMode;
         Ok(())
     }
@@ -238,15 +237,6 @@ impl<M: Model> Instance<M> {
             }
         }
         let model = self.model.as_mut().expect("step mode always has a model");
-        if self.tunables_dirty {
-            model
-                .tunables_changed(&self.values)
-                .map_err(|e| FmiError::Model {
-                    function,
-                    message: e.to_string(),
-                })?;
-            self.tunables_dirty = false;
-        }
         model
             .do_step(&mut self.values, t, h)
             .map_err(|e| FmiError::Model {
@@ -283,7 +273,6 @@ impl<M: Model> Instance<M> {
         self.start_time = 0.0;
         self.stop_time = None;
         self.init_dirty = true;
-        self.tunables_dirty = false;
         self.state = State::Instantiated;
     }
 
@@ -418,14 +407,6 @@ impl<M: Model> Instance<M> {
         self.require(function, Call::Set)
     }
 
-    fn mark_set(&mut self, e: &Entry) {
-        match self.state {
-            State::StepMode if e.causality == Causality::Parameter => self.tunables_dirty = true,
-            State::Instantiated | State::InitializationMode => self.init_dirty = true,
-            _ => {}
-        }
-    }
-
     /// All values are checked before any is written, so a rejected call
     /// changes nothing.
     pub(crate) fn set<T: Scalar, C: CValue<T>>(
@@ -441,10 +422,33 @@ impl<M: Model> Instance<M> {
                 check_real(function, e, x)?;
             }
         }
+        // A tunable parameter set between steps is handed to the model at
+        // once: a value the model refuses is put back, and the instance
+        // goes on with the old one.
+        let tunable_in_step = self.state == State::StepMode
+            && vrs.iter().any(|&vr| {
+                self.table
+                    .entry(vr)
+                    .is_some_and(|e| e.causality == Causality::Parameter)
+            });
+        if tunable_in_step {
+            self.backup.copy_from(&self.values);
+        }
+        if matches!(self.state, State::Instantiated | State::InitializationMode) {
+            self.init_dirty = true;
+        }
         for (&vr, &c) in vrs.iter().zip(vals) {
-            let e = self.table.entry(vr).expect("checked above");
-            self.mark_set(e);
             self.values.set::<T>(vr, c.to_value());
+        }
+        if tunable_in_step {
+            let model = self.model.as_mut().expect("step mode always has a model");
+            if let Err(e) = model.tunables_changed(&self.values) {
+                self.values.copy_from(&self.backup);
+                return Err(FmiError::Refused {
+                    function,
+                    message: e.to_string(),
+                });
+            }
         }
         Ok(())
     }
@@ -486,7 +490,6 @@ impl<M: Model> Instance<M> {
             start_time: self.start_time,
             stop_time: self.stop_time,
             init_dirty: self.init_dirty,
-            tunables_dirty: self.tunables_dirty,
         })
     }
 
@@ -502,7 +505,6 @@ impl<M: Model> Instance<M> {
         self.start_time = s.start_time;
         self.stop_time = s.stop_time;
         self.init_dirty = s.init_dirty;
-        self.tunables_dirty = s.tunables_dirty;
         Ok(())
     }
 }

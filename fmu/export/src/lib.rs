@@ -62,9 +62,12 @@ pub trait Model: Sized + 'static {
     /// from `values`, write outputs. Must not allocate.
     fn do_step(&mut self, values: &mut Values, t: f64, h: f64) -> Result<(), Self::Error>;
 
-    /// A tunable parameter was set since the last step; called before the
-    /// next step. The default does nothing (models that read parameters from
-    /// `values` in every step need nothing).
+    /// A tunable parameter was set between steps; called by the set call
+    /// itself, with the new value in `values`. An error refuses the value:
+    /// the layer puts the previous one back and the instance goes on (the
+    /// importer gets an error status and the message). The default accepts
+    /// everything (models that read parameters from `values` in every step
+    /// need nothing).
     fn tunables_changed(&mut self, _values: &Values) -> Result<(), Self::Error> {
         Ok(())
     }

@@ -5,16 +5,26 @@
 //! from the library that owns it (`controller::Params::default()`), never
 //! repeated here.
 //!
-//! Value references: inputs 1..20, outputs 101.., structural parameters
+//! Value references: inputs 1..21, outputs 101.., structural parameters
 //! 201.., tunable parameters 301...
+//!
+//! The outputs are a controller state from initialization on (the FMU
+//! shows the cycle at the start time computed from the start inputs), so
+//! every output's initial value depends on the inputs.
 
+use controller::anti_chatter::MAX_BAND_DEG;
+use controller::names::SELECTED_NAMES;
 use controller::robot::{Pose, Robot};
+use controller::wrench::{
+    BIAS_NAMES, COM_NAMES, CUTOFF_NAMES, MAX_MASS, MAX_OFFSET, SENSOR_ANGLE_NAMES,
+    SENSOR_ORIGIN_NAMES,
+};
 use controller::Params;
 
 use model_description::units::{
     DEGREE_UNIT, KILOGRAM, KILOGRAM_METRE_SQUARED, METRE, METRE_PER_SECOND, NEWTON, NEWTON_METRE,
     NEWTON_METRE_PER_RADIAN, NEWTON_METRE_SECOND_PER_RADIAN, NEWTON_PER_METRE, NEWTON_PER_VOLT,
-    NEWTON_SECOND_PER_METRE, RADIAN, SECOND, VOLT,
+    NEWTON_SECOND_PER_METRE, PER_SECOND, RADIAN, SECOND, VOLT,
 };
 use model_description::Variable;
 use model_description::{Capabilities, DefaultExperiment, FmuDescription, ModelInfo};
@@ -175,6 +185,87 @@ fn dead_zone(name: &'static str, desc: &'static str, axis: usize) -> Variable {
     )
 }
 
+fn cutoff(axis: usize) -> Variable {
+    Variable::real(
+        CUTOFF_NAMES[axis],
+        "Cutoff (Hz) of the first-order low-pass on this component of F_c; 0: no filter",
+    )
+    .tunable()
+    .start_real(defaults().tunable.wrench.cutoff_hz[axis])
+    .unit(&PER_SECOND)
+    .min(0.0)
+}
+
+fn bias(axis: usize) -> Variable {
+    wrench(
+        Variable::real(
+            BIAS_NAMES[axis],
+            "Bias subtracted from this component of F_c (before the tare offset)",
+        )
+        .tunable()
+        .start_real(defaults().tunable.wrench.bias[axis]),
+        axis,
+    )
+}
+
+fn offset(name: &'static str, desc: &'static str, value: f64) -> Variable {
+    Variable::real(name, desc)
+        .tunable()
+        .start_real(value)
+        .unit(&METRE)
+        .min(-MAX_OFFSET)
+        .max(MAX_OFFSET)
+}
+
+fn ee_com(i: usize) -> Variable {
+    offset(
+        COM_NAMES[i],
+        "End effector after the F/T sensor: centre of mass in the sensor frame",
+        defaults().tunable.wrench.end_effector.com[i],
+    )
+}
+
+fn sensor_origin(i: usize) -> Variable {
+    offset(
+        SENSOR_ORIGIN_NAMES[i],
+        "Origin of the F/T sensor frame in the platform (mobile) frame",
+        defaults().tunable.wrench.end_effector.sensor_origin[i],
+    )
+}
+
+fn sensor_angle(i: usize) -> Variable {
+    Variable::real(
+        SENSOR_ANGLE_NAMES[i],
+        "Orientation of the F/T sensor frame on the platform: R_s = Rz(yaw) Ry(pitch) Rx(roll)",
+    )
+    .tunable()
+    .start_real(defaults().tunable.wrench.end_effector.sensor_rpy[i])
+    .unit_displayed(&RADIAN, "deg")
+    .min(-std::f64::consts::PI)
+    .max(std::f64::consts::PI)
+}
+
+fn selected(axis: usize) -> Variable {
+    Variable::boolean(
+        SELECTED_NAMES[axis],
+        "Admittance acts on this axis; false: e_F = 0 on it, so at rest X_a = X_r there",
+    )
+    .tunable()
+    .start_bool(defaults().tunable.selected_axes[axis])
+}
+
+fn conditioned(name: &'static str, axis: usize) -> Variable {
+    wrench(
+        Variable::real(
+            name,
+            "Measured wrench after the conditioning (filter, bias, tare, end-effector weight), before the dead zone",
+        )
+        .output()
+        .discrete(),
+        axis,
+    )
+}
+
 model_description::variable_table! {
     // Inputs
     X_R = 1 => pose_input("x_r", "Reference pose X_r: x", 0);
@@ -197,6 +288,7 @@ model_description::variable_table! {
     Q2_C = 18 => Variable::real("q2_c", "Measured length of actuator 2 (q23, encoder)").input().start_real(neutral_lengths()[1]).unit(&METRE);
     Q3_C = 19 => Variable::real("q3_c", "Measured length of actuator 3 (q33, encoder)").input().start_real(neutral_lengths()[2]).unit(&METRE);
     Q4_C = 20 => Variable::real("q4_c", "Measured length of actuator 4 (q42, encoder)").input().start_real(neutral_lengths()[3]).unit(&METRE);
+    FT_TARE = 21 => Variable::boolean("ft_tare", "Tare: on a rising edge the cycle captures the offset that makes its conditioned wrench zero").input().start_bool(false);
 
     // Outputs (held between control cycles)
     X_A = 101 => pose_output("x_a", "Admittance-adapted pose X_a = X_r + DeltaX: x", 0);
@@ -239,7 +331,12 @@ model_description::variable_table! {
     TAU_G4 = 138 => Variable::real("tau_g4", "Gravity-compensation force used in tau4").output().discrete().unit(&NEWTON);
     MIN_PAIR_A = 139 => Variable::integer("minPair_a", "Row of M_pa (1..6) behind minOmega_a").output();
     U_SATURATED = 140 => Variable::boolean("u_saturated", "At least one drive voltage was clipped to +-u_max this cycle").output();
-    CYCLES = 141 => Variable::integer("cycles", "Control cycles completed since initialization").output();
+    CYCLES = 141 => Variable::integer("cycles", "Number of the control cycle the outputs come from (1: the cycle at the start time, shown from initialization on)").output();
+    FX_COND = 142 => conditioned("Fx_cond", 0);
+    FZ_COND = 143 => conditioned("Fz_cond", 1);
+    MY_COND = 144 => conditioned("My_cond", 2);
+    MZ_COND = 145 => conditioned("Mz_cond", 3);
+    WRENCH_SATURATED = 146 => Variable::boolean("wrench_saturated", "The conditioned wrench is beyond wrench_limit_force or wrench_limit_moment: the admittance holds instead of integrating").output();
 
     // Structural parameters: settable before initialization only.
     R1 = 201 => geometry_length("R1", "Geometry (RParam): base joint of limb 1 at A0 = (-R1, 0, 0)", defaults().robot.geometry.r1);
@@ -309,6 +406,39 @@ model_description::variable_table! {
     DEAD_ZONE_MZ = 333 => dead_zone("deadZone_Mz", "Dead zone half-width on Mz_c", 3);
     GATE_ON_OMEGA_C = 334 => Variable::boolean("ext_pin_gate_c", "Not in the paper (default false): also gate the admittance while minOmega_c <= Omega_lim")
         .tunable().start_bool(false);
+    WRENCH_CUTOFF_FX = 335 => cutoff(0);
+    WRENCH_CUTOFF_FZ = 336 => cutoff(1);
+    WRENCH_CUTOFF_MY = 337 => cutoff(2);
+    WRENCH_CUTOFF_MZ = 338 => cutoff(3);
+    FT_BIAS_FX = 339 => bias(0);
+    FT_BIAS_FZ = 340 => bias(1);
+    FT_BIAS_MY = 341 => bias(2);
+    FT_BIAS_MZ = 342 => bias(3);
+    EE_MASS = 343 => Variable::real("ee_mass", "Mass of the end effector after the F/T sensor (foot plate), removed from F_c at the measured pose; 0: none")
+        .tunable().start_real(defaults().tunable.wrench.end_effector.mass).unit(&KILOGRAM).min(0.0).max(MAX_MASS);
+    EE_COM_X = 344 => ee_com(0);
+    EE_COM_Y = 345 => ee_com(1);
+    EE_COM_Z = 346 => ee_com(2);
+    FT_ORIGIN_X = 347 => sensor_origin(0);
+    FT_ORIGIN_Y = 348 => sensor_origin(1);
+    FT_ORIGIN_Z = 349 => sensor_origin(2);
+    FT_ROLL = 350 => sensor_angle(0);
+    FT_PITCH = 351 => sensor_angle(1);
+    FT_YAW = 352 => sensor_angle(2);
+    WRENCH_LIMIT_FORCE = 353 => Variable::real("wrench_limit_force", "Admittance saturation: beyond this |(Fx, Fz)| of the conditioned wrench the admittance holds; 0: no limit")
+        .tunable().start_real(defaults().tunable.wrench.force_limit).unit(&NEWTON).min(0.0);
+    WRENCH_LIMIT_MOMENT = 354 => Variable::real("wrench_limit_moment", "Admittance saturation: beyond this |(My, Mz)| of the conditioned wrench the admittance holds; 0: no limit")
+        .tunable().start_real(defaults().tunable.wrench.moment_limit).unit(&NEWTON_METRE).min(0.0);
+    SELECTED_X = 355 => selected(0);
+    SELECTED_Z = 356 => selected(1);
+    SELECTED_THETA = 357 => selected(2);
+    SELECTED_PSI = 358 => selected(3);
+    ANTI_CHATTER = 359 => Variable::integer("anti_chatter", "Not in the paper (default 0, the published Algorithm 1): 1 hysteresis (return only while minOmega_a > Omega_lim + anti_chatter_band), 2 dwell (return only anti_chatter_dwell cycles after the last avoiding move)")
+        .tunable().start_integer(defaults().tunable.anti_chatter.mode.code());
+    ANTI_CHATTER_BAND = 360 => Variable::real("anti_chatter_band", "Hysteresis band above Omega_lim of anti_chatter = 1")
+        .tunable().start_real(defaults().tunable.anti_chatter.band_deg).unit(&DEGREE_UNIT).min(0.0).max(MAX_BAND_DEG);
+    ANTI_CHATTER_DWELL = 361 => Variable::integer("anti_chatter_dwell", "Dwell (cycles, 1..60000) of anti_chatter = 2")
+        .tunable().start_integer(defaults().tunable.anti_chatter.dwell_cycles as i32);
 }
 
 /// Value references of the pose, wrench and length groups, in axis order.
@@ -340,6 +470,24 @@ pub const KP_VRS: [u32; 4] = [KP1, KP2, KP3, KP4];
 pub const KD_VRS: [u32; 4] = [KD1, KD2, KD3, KD4];
 pub const NV_VRS: [u32; 4] = [NV1, NV2, NV3, NV4];
 pub const DEAD_ZONE_VRS: [u32; 4] = [DEAD_ZONE_FX, DEAD_ZONE_FZ, DEAD_ZONE_MY, DEAD_ZONE_MZ];
+pub const F_COND_VRS: [u32; 4] = [FX_COND, FZ_COND, MY_COND, MZ_COND];
+pub const WRENCH_CUTOFF_VRS: [u32; 4] = [
+    WRENCH_CUTOFF_FX,
+    WRENCH_CUTOFF_FZ,
+    WRENCH_CUTOFF_MY,
+    WRENCH_CUTOFF_MZ,
+];
+pub const FT_BIAS_VRS: [u32; 4] = [FT_BIAS_FX, FT_BIAS_FZ, FT_BIAS_MY, FT_BIAS_MZ];
+pub const EE_COM_VRS: [u32; 3] = [EE_COM_X, EE_COM_Y, EE_COM_Z];
+pub const FT_ORIGIN_VRS: [u32; 3] = [FT_ORIGIN_X, FT_ORIGIN_Y, FT_ORIGIN_Z];
+pub const FT_ANGLE_VRS: [u32; 3] = [FT_ROLL, FT_PITCH, FT_YAW];
+pub const SELECTED_VRS: [u32; 4] = [SELECTED_X, SELECTED_Z, SELECTED_THETA, SELECTED_PSI];
+/// Every input, in value-reference order: what the outputs' initial values
+/// depend on.
+pub const INPUT_VRS: [u32; 21] = [
+    X_R, Z_R, THETA_R, PSI_R, FX_R, FZ_R, MY_R, MZ_R, FX_C, FZ_C, MY_C, MZ_C, X_C, Z_C, THETA_C,
+    PSI_C, Q1_C, Q2_C, Q3_C, Q4_C, FT_TARE,
+];
 
 /// The AdmittanceController FMU.
 pub fn description() -> FmuDescription {
@@ -360,6 +508,15 @@ pub fn description() -> FmuDescription {
                 can_serialize_fmu_state: false,
             },
         },
-        variables: variables(),
+        variables: variables()
+            .into_iter()
+            .map(|v| {
+                if v.causality == model_description::Causality::Output {
+                    v.initially_depends_on(&INPUT_VRS)
+                } else {
+                    v
+                }
+            })
+            .collect(),
     }
 }
