@@ -237,6 +237,7 @@ fn outputs(f: &Fmu) -> Vec<(&'static str, f64)> {
                 VarType::Integer => f64::from(f.int(vr)),
                 VarType::Boolean => {
                     let mut b = -1;
+                    // SAFETY: in-process calls of this test binary's FMI functions: the instance is live (or freed, which the registry rejects) and every other pointer is null or a live local of the given length.
                     assert_eq!(unsafe { fmi2GetBoolean(f.0, &vr, 1, &mut b) }, 0);
                     f64::from(b)
                 }
@@ -295,11 +296,9 @@ fn a_refused_tunable_keeps_the_old_value_and_the_instance_runs() {
     assert_eq!(f.set(t::WRENCH_CUTOFF_FX, -1.0), 3);
     assert_eq!(f.set(t::EE_MASS, f64::NAN), 3);
     let code = 7;
-    assert_eq!(
-        unsafe { fmi2SetInteger(f.0, &t::ANTI_CHATTER, 1, &code) },
-        3,
-        "no such anti-chatter rule"
-    );
+    // SAFETY: a live instance of this test, one value reference and one live local value.
+    let refused = unsafe { fmi2SetInteger(f.0, &t::ANTI_CHATTER, 1, &code) };
+    assert_eq!(refused, 3, "no such anti-chatter rule");
     // Still usable, with the accepted values in force.
     for i in 1..20 {
         assert_eq!(f.step(i as f64 * 0.01, 0.01), 0);
