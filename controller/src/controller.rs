@@ -43,7 +43,9 @@ pub struct Inputs {
     pub q_c: [f64; 4],
 }
 
-/// The FMU names of the inputs, in the order of the fields of [`Inputs`].
+/// The names of the inputs, in the order of the fields of [`Inputs`] and of
+/// their components: the AdmittanceController FMU's input variables (its
+/// table names them from here), the names a non-finite input is reported by.
 pub const INPUT_NAMES: [[&str; 4]; 5] = [
     ["x_r", "z_r", "theta_r", "psi_r"],
     ["Fx_r", "Fz_r", "My_r", "Mz_r"],

@@ -1,20 +1,42 @@
-//! The controller FMU's side of the loop: its public variable names
-//! (fmu-interfaces.md) and one control cycle, set inputs, doStep, get outputs.
+//! The controller FMU's side of the loop: its public variable names (from
+//! the FMU's table, `fmu/admittance_controller/table`) and one control
+//! cycle, set inputs, doStep, get outputs.
+
+use std::sync::LazyLock;
+
+use admittance_controller_table as t;
 
 use crate::backend::Reading;
 use crate::config::ReferenceConfig;
 use crate::model::{apply_parameters, Group, Model, ModelError, Role};
 
-/// The controller's inputs, in the order `Controller::step` fills them.
-pub const INPUTS: [&str; 20] = [
-    "x_r", "z_r", "theta_r", "psi_r", "Fx_r", "Fz_r", "My_r", "Mz_r", "Fx_c", "Fz_c", "My_c",
-    "Mz_c", "x_c", "z_c", "theta_c", "psi_c", "q1_c", "q2_c", "q3_c", "q4_c",
-];
+/// The names of `vrs` in the controller FMU's table.
+fn names<const N: usize>(vrs: [u32; N]) -> [&'static str; N] {
+    let variables = t::variables();
+    vrs.map(|vr| {
+        variables
+            .iter()
+            .find(|v| v.value_reference == vr)
+            .map(|v| v.name)
+            .expect("the table's own value-reference groups name its variables")
+    })
+}
+
+/// The controller's inputs, in the order `Controller::step` fills them:
+/// X_r, F_r, F_c, X_c, q_c, named by the FMU's table.
+pub static INPUTS: LazyLock<[&'static str; 20]> = LazyLock::new(|| {
+    let g = [t::X_R_VRS, t::F_R_VRS, t::F_C_VRS, t::X_C_VRS, t::Q_C_VRS];
+    let mut vrs = [0; 20];
+    for (k, vr) in g.iter().flatten().enumerate() {
+        vrs[k] = *vr;
+    }
+    names(vrs)
+});
 /// The drive voltages it outputs.
-pub const VOLTS: [&str; 4] = ["u1", "u2", "u3", "u4"];
+pub static VOLTS: LazyLock<[&'static str; 4]> = LazyLock::new(|| names(t::U_VRS));
 /// Its joint command q_d (the safety layer compares it with the held
 /// lengths before granting a fault reset).
-pub const JOINT_COMMAND: [&str; 4] = ["q1_d", "q2_d", "q3_d", "q4_d"];
+pub static JOINT_COMMAND: LazyLock<[&'static str; 4]> = LazyLock::new(|| names(t::Q_D_VRS));
 
 pub struct Controller {
     model: Box<dyn Model>,
@@ -41,8 +63,8 @@ impl Controller {
     ) -> Result<Controller, ModelError> {
         apply_parameters(model.as_mut(), parameters)?;
         let names = |a: &[&str]| a.iter().map(|s| s.to_string()).collect::<Vec<_>>();
-        let inputs = Group::new(model.as_ref(), &names(&INPUTS))?;
-        let volts = Group::new(model.as_ref(), &names(&VOLTS))?;
+        let inputs = Group::new(model.as_ref(), &names(&*INPUTS))?;
+        let volts = Group::new(model.as_ref(), &names(&*VOLTS))?;
         let logged_names: Vec<String> = model
             .variables()
             .iter()

@@ -264,13 +264,13 @@ impl PdDouble {
                 role,
             });
         };
-        for n in hw_adapter::controller::INPUTS {
+        for n in *hw_adapter::controller::INPUTS {
             push(n, Role::Input);
         }
-        for n in hw_adapter::controller::VOLTS {
+        for n in *hw_adapter::controller::VOLTS {
             push(n, Role::Output);
         }
-        for n in hw_adapter::controller::JOINT_COMMAND {
+        for n in *hw_adapter::controller::JOINT_COMMAND {
             push(n, Role::Output);
         }
         push("t_s", Role::Parameter);

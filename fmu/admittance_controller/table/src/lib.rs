@@ -19,7 +19,7 @@ use controller::wrench::{
     BIAS_NAMES, COM_NAMES, CUTOFF_NAMES, MAX_MASS, MAX_OFFSET, SENSOR_ANGLE_NAMES,
     SENSOR_ORIGIN_NAMES,
 };
-use controller::Params;
+use controller::{Params, INPUT_NAMES};
 
 use model_description::units::{
     DEGREE_UNIT, KILOGRAM, KILOGRAM_METRE_SQUARED, METRE, METRE_PER_SECOND, NEWTON, NEWTON_METRE,
@@ -268,26 +268,26 @@ fn conditioned(name: &'static str, axis: usize) -> Variable {
 
 model_description::variable_table! {
     // Inputs
-    X_R = 1 => pose_input("x_r", "Reference pose X_r: x", 0);
-    Z_R = 2 => pose_input("z_r", "Reference pose X_r: z", 1);
-    THETA_R = 3 => pose_input("theta_r", "Reference pose X_r: theta", 2);
-    PSI_R = 4 => pose_input("psi_r", "Reference pose X_r: psi (internal-external rotation)", 3);
-    FX_R = 5 => wrench(Variable::real("Fx_r", "Reference wrench F_r: Fx").input().start_real(0.0), 0);
-    FZ_R = 6 => wrench(Variable::real("Fz_r", "Reference wrench F_r: Fz").input().start_real(0.0), 1);
-    MY_R = 7 => wrench(Variable::real("My_r", "Reference wrench F_r: My").input().start_real(0.0), 2);
-    MZ_R = 8 => wrench(Variable::real("Mz_r", "Reference wrench F_r: Mz").input().start_real(0.0), 3);
-    FX_C = 9 => wrench(Variable::real("Fx_c", "Measured wrench F_c (F/T sensor, platform on limb): Fx").input().start_real(0.0), 0);
-    FZ_C = 10 => wrench(Variable::real("Fz_c", "Measured wrench F_c: Fz").input().start_real(0.0), 1);
-    MY_C = 11 => wrench(Variable::real("My_c", "Measured wrench F_c: My").input().start_real(0.0), 2);
-    MZ_C = 12 => wrench(Variable::real("Mz_c", "Measured wrench F_c: Mz").input().start_real(0.0), 3);
-    X_C = 13 => pose_input("x_c", "Measured pose X_c (motion capture): x", 0);
-    Z_C = 14 => pose_input("z_c", "Measured pose X_c: z", 1);
-    THETA_C = 15 => pose_input("theta_c", "Measured pose X_c: theta", 2);
-    PSI_C = 16 => pose_input("psi_c", "Measured pose X_c: psi", 3);
-    Q1_C = 17 => Variable::real("q1_c", "Measured length of actuator 1 (q13, encoder)").input().start_real(neutral_lengths()[0]).unit(&METRE);
-    Q2_C = 18 => Variable::real("q2_c", "Measured length of actuator 2 (q23, encoder)").input().start_real(neutral_lengths()[1]).unit(&METRE);
-    Q3_C = 19 => Variable::real("q3_c", "Measured length of actuator 3 (q33, encoder)").input().start_real(neutral_lengths()[2]).unit(&METRE);
-    Q4_C = 20 => Variable::real("q4_c", "Measured length of actuator 4 (q42, encoder)").input().start_real(neutral_lengths()[3]).unit(&METRE);
+    X_R = 1 => pose_input(INPUT_NAMES[0][0], "Reference pose X_r: x", 0);
+    Z_R = 2 => pose_input(INPUT_NAMES[0][1], "Reference pose X_r: z", 1);
+    THETA_R = 3 => pose_input(INPUT_NAMES[0][2], "Reference pose X_r: theta", 2);
+    PSI_R = 4 => pose_input(INPUT_NAMES[0][3], "Reference pose X_r: psi (internal-external rotation)", 3);
+    FX_R = 5 => wrench(Variable::real(INPUT_NAMES[1][0], "Reference wrench F_r: Fx").input().start_real(0.0), 0);
+    FZ_R = 6 => wrench(Variable::real(INPUT_NAMES[1][1], "Reference wrench F_r: Fz").input().start_real(0.0), 1);
+    MY_R = 7 => wrench(Variable::real(INPUT_NAMES[1][2], "Reference wrench F_r: My").input().start_real(0.0), 2);
+    MZ_R = 8 => wrench(Variable::real(INPUT_NAMES[1][3], "Reference wrench F_r: Mz").input().start_real(0.0), 3);
+    FX_C = 9 => wrench(Variable::real(INPUT_NAMES[2][0], "Measured wrench F_c (F/T sensor, platform on limb): Fx").input().start_real(0.0), 0);
+    FZ_C = 10 => wrench(Variable::real(INPUT_NAMES[2][1], "Measured wrench F_c: Fz").input().start_real(0.0), 1);
+    MY_C = 11 => wrench(Variable::real(INPUT_NAMES[2][2], "Measured wrench F_c: My").input().start_real(0.0), 2);
+    MZ_C = 12 => wrench(Variable::real(INPUT_NAMES[2][3], "Measured wrench F_c: Mz").input().start_real(0.0), 3);
+    X_C = 13 => pose_input(INPUT_NAMES[3][0], "Measured pose X_c (motion capture): x", 0);
+    Z_C = 14 => pose_input(INPUT_NAMES[3][1], "Measured pose X_c: z", 1);
+    THETA_C = 15 => pose_input(INPUT_NAMES[3][2], "Measured pose X_c: theta", 2);
+    PSI_C = 16 => pose_input(INPUT_NAMES[3][3], "Measured pose X_c: psi", 3);
+    Q1_C = 17 => Variable::real(INPUT_NAMES[4][0], "Measured length of actuator 1 (q13, encoder)").input().start_real(neutral_lengths()[0]).unit(&METRE);
+    Q2_C = 18 => Variable::real(INPUT_NAMES[4][1], "Measured length of actuator 2 (q23, encoder)").input().start_real(neutral_lengths()[1]).unit(&METRE);
+    Q3_C = 19 => Variable::real(INPUT_NAMES[4][2], "Measured length of actuator 3 (q33, encoder)").input().start_real(neutral_lengths()[2]).unit(&METRE);
+    Q4_C = 20 => Variable::real(INPUT_NAMES[4][3], "Measured length of actuator 4 (q42, encoder)").input().start_real(neutral_lengths()[3]).unit(&METRE);
     FT_TARE = 21 => Variable::boolean("ft_tare", "Tare: on a rising edge the cycle captures the offset that makes its conditioned wrench zero").input().start_bool(false);
 
     // Outputs (held between control cycles)
