@@ -5,6 +5,8 @@
 //! FMU folder keeps one such file in `reference/` and a test that
 //! reproduces it; `cargo xtask gen-md` rewrites them.
 
+use std::path::{Path, PathBuf};
+
 use thiserror::Error;
 
 use crate::{FmiError, InProcess, Model};
@@ -28,8 +30,18 @@ pub struct Recording {
     pub rows: Vec<Vec<f64>>,
 }
 
+/// The tolerance of [`check_committed`]: the same build gives the same bits;
+/// the margin is for another CPU's or libm's rounding of sin, cos, exp.
+pub const ABS_TOLERANCE: f64 = 1e-12;
+pub const REL_TOLERANCE: f64 = 1e-9;
+
 #[derive(Debug, Error)]
 pub enum ReferenceError {
+    #[error("{path}: {source} (run `cargo xtask gen-md`)")]
+    Io {
+        path: PathBuf,
+        source: std::io::Error,
+    },
     #[error("the model's table: {0}")]
     Table(#[from] model_description::TableError),
     #[error("the scenario has no variable with value reference {0}")]
@@ -54,6 +66,16 @@ pub enum ReferenceError {
         abs: f64,
         rel: f64,
     },
+}
+
+/// Compares `actual` with the committed reference file at `path` to
+/// [`ABS_TOLERANCE`] + [`REL_TOLERANCE`] times the reference value.
+pub fn check_committed(path: &Path, actual: &Recording) -> Result<(), ReferenceError> {
+    let text = std::fs::read_to_string(path).map_err(|source| ReferenceError::Io {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    actual.compare(&Recording::from_csv(&text)?, ABS_TOLERANCE, REL_TOLERANCE)
 }
 
 /// Runs `scenario` on a fresh in-process instance of `M`.
