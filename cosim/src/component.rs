@@ -60,6 +60,20 @@ pub trait Component {
     fn get_boolean(&mut self, vrs: &[u32], out: &mut [bool]) -> Result<(), ComponentError>;
     fn set_boolean(&mut self, vrs: &[u32], values: &[bool]) -> Result<(), ComponentError>;
 
+    /// Saves the current state for a rollback ([`Component::restore_state`]);
+    /// `None` when the component cannot save its state.
+    fn save_state(&mut self) -> Result<Option<fmi_import::FmuState>, ComponentError> {
+        Ok(None)
+    }
+    /// Returns to a state [`Component::save_state`] gave, and frees it.
+    fn restore_state(&mut self, state: fmi_import::FmuState) -> Result<(), ComponentError> {
+        self.free_state(state)
+    }
+    /// Frees a saved state that is no longer needed.
+    fn free_state(&mut self, _state: fmi_import::FmuState) -> Result<(), ComponentError> {
+        Ok(())
+    }
+
     /// Reads one variable of any type the component has. The default covers
     /// FMI 2.0's Real, Integer, Enumeration and Boolean.
     fn get_value(&mut self, var: &Variable) -> Result<Value, ComponentError> {
@@ -193,6 +207,20 @@ impl Component for Instance {
     }
     fn set_boolean(&mut self, vrs: &[u32], values: &[bool]) -> Result<(), ComponentError> {
         Ok(Instance::set_boolean(self, vrs, values)?)
+    }
+    fn save_state(&mut self) -> Result<Option<fmi_import::FmuState>, ComponentError> {
+        if !self.can_get_set_state() {
+            return Ok(None);
+        }
+        Ok(Some(self.get_fmu_state()?))
+    }
+    fn restore_state(&mut self, state: fmi_import::FmuState) -> Result<(), ComponentError> {
+        let set = self.set_fmu_state(&state);
+        self.free_fmu_state(state)?;
+        Ok(set?)
+    }
+    fn free_state(&mut self, state: fmi_import::FmuState) -> Result<(), ComponentError> {
+        Ok(self.free_fmu_state(state)?)
     }
     // Every FMI 2.0 / 3.0 type, strings included.
     fn get_value(&mut self, var: &Variable) -> Result<Value, ComponentError> {

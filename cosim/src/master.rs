@@ -60,6 +60,11 @@ pub struct RunOptions {
     /// Set from elsewhere (a signal handler) to stop the run at the next
     /// communication point; the run then ends with [`CosimError::Interrupted`].
     pub cancel: Option<&'static std::sync::atomic::AtomicBool>,
+    /// A step an FMU discards is retried from the state saved before it, in
+    /// two halves, up to this many times nested (0: a discard ends the run).
+    /// Only for components that can get and set their state; costs a state
+    /// save per step of those components.
+    pub retry_discarded: u32,
 }
 
 impl RunOptions {
@@ -82,6 +87,7 @@ impl RunOptions {
             max_init_iterations: 1000,
             early_return: false,
             cancel: None,
+            retry_discarded: 0,
         }
     }
 }
@@ -97,6 +103,8 @@ pub struct RunStats {
     pub end_time: f64,
     /// A component that asked to end the simulation, and when.
     pub terminated_by: Option<(String, f64)>,
+    /// Components whose discarded steps were retried, and how many times.
+    pub retried: Vec<(String, u64)>,
 }
 
 impl RunStats {
@@ -266,6 +274,10 @@ fn step_err(component: &str, time: f64) -> impl Fn(ComponentError) -> CosimError
 struct Comp {
     name: String,
     inst: Box<dyn Component>,
+    /// How many nested halvings a discarded step may be retried with.
+    retry_depth: u32,
+    /// Discarded steps retried so far.
+    retried: u64,
     ratio: u64,
     next_tick: u64,
     out_real: Lane<f64>,
@@ -333,39 +345,87 @@ impl Comp {
         Ok(())
     }
 
-    /// One communication step from `t0` to `t1`, completing early returns.
-    /// Returns the time at which the FMU asked to terminate, if it did.
+    /// One communication step from `t0` to `t1`, completing early returns and
+    /// retrying a discarded step in halves where the component can roll
+    /// back. Returns the time at which the FMU asked to terminate, if it did.
     fn step(&mut self, t0: f64, t1: f64) -> Result<Option<f64>> {
+        self.step_retrying(t0, t1, self.retry_depth)
+    }
+
+    fn step_retrying(&mut self, t0: f64, t1: f64, depth: u32) -> Result<Option<f64>> {
+        let saved = if depth > 0 {
+            self.inst.save_state().map_err(self.fmi_err(t0))?
+        } else {
+            None
+        };
+        match (self.step_once(t0, t1), saved) {
+            (Err(Discard { .. }), Some(state)) => {
+                self.inst.restore_state(state).map_err(self.fmi_err(t0))?;
+                self.retried += 1;
+                let mid = t0 + (t1 - t0) / 2.0;
+                if let Some(at) = self.step_retrying(t0, mid, depth - 1)? {
+                    return Ok(Some(at));
+                }
+                self.step_retrying(mid, t1, depth - 1)
+            }
+            (outcome, saved) => {
+                if let Some(state) = saved {
+                    self.inst.free_state(state).map_err(self.fmi_err(t0))?;
+                }
+                match outcome {
+                    Ok(done) => done,
+                    Err(Discard { stopped }) => Err(CosimError::StepRefused {
+                        component: self.name.clone(),
+                        time: t0,
+                        message: if self.retry_depth == 0 {
+                            format!("discarded the step to t = {t1} (stopped at {stopped}); retrying needs --retry-discarded N and an FMU that can get and set its state")
+                        } else {
+                            format!("discarded the step to t = {t1} (stopped at {stopped}) after {} halvings of the communication step, or it cannot roll back (canGetAndSetFMUstate)", self.retry_depth)
+                        },
+                    }),
+                }
+            }
+        }
+    }
+
+    /// One attempt at the step from `t0` to `t1`.
+    fn step_once(&mut self, t0: f64, t1: f64) -> std::result::Result<Result<Option<f64>>, Discard> {
         let mut t = t0;
         loop {
-            let out = self.inst.do_step(t, t1 - t).map_err(self.fmi_err(t))?;
+            let out = match self.inst.do_step(t, t1 - t).map_err(self.fmi_err(t)) {
+                Ok(o) => o,
+                Err(e) => return Ok(Err(e)),
+            };
             match out.end {
-                StepEnd::Completed => return Ok(None),
-                StepEnd::Terminate => return Ok(Some(out.last_successful_time)),
+                StepEnd::Completed => return Ok(Ok(None)),
+                StepEnd::Terminate => return Ok(Ok(Some(out.last_successful_time))),
                 StepEnd::EarlyReturn => {
                     let reached = out.last_successful_time;
                     if reached <= t || reached > t1 || reached.is_nan() {
-                        return Err(CosimError::StepRefused {
+                        return Ok(Err(CosimError::StepRefused {
                             component: self.name.clone(),
                             time: t,
                             message: format!("returned early at t = {reached} which is not inside the step ({t}, {t1}]"),
-                        });
+                        }));
                     }
                     if reached >= t1 - 1e-12 * t1.abs().max(1.0) {
-                        return Ok(None);
+                        return Ok(Ok(None));
                     }
                     t = reached;
                 }
                 StepEnd::Discarded => {
-                    return Err(CosimError::StepRefused {
-                        component: self.name.clone(),
-                        time: t,
-                        message: format!("discarded the step to t = {t1} (stopped at {}); the master cannot roll back", out.last_successful_time),
+                    return Err(Discard {
+                        stopped: out.last_successful_time,
                     })
                 }
             }
         }
     }
+}
+
+/// A step the FMU discarded, and the time it says it reached.
+struct Discard {
+    stopped: f64,
 }
 
 /// How a stepping loop ended: steps taken, time reached, who asked to terminate.
@@ -479,6 +539,8 @@ impl Master {
             let mut comp = Comp {
                 name: c.name.clone(),
                 inst,
+                retry_depth: opts.retry_discarded,
+                retried: 0,
                 ratio: ratios[ci],
                 next_tick: 0,
                 out_real: Lane::default(),
@@ -865,6 +927,12 @@ impl Master {
             init_iterations,
             end_time,
             terminated_by,
+            retried: self
+                .comps
+                .iter()
+                .filter(|c| c.retried > 0)
+                .map(|c| (c.name.clone(), c.retried))
+                .collect(),
         })
     }
 

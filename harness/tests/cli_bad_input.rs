@@ -261,3 +261,39 @@ fn ssp_errors_name_the_component_and_dotted_component_names_resolve() {
         &["\"y\": no component", "write component.variable"],
     );
 }
+
+#[test]
+fn a_discarded_step_is_retried_from_the_saved_state_in_halves() {
+    // k = 50: explicit Euler needs k h <= 1, so a 0.05 s step is discarded
+    // twice before 4 steps of 0.0125 s make it: x = (1 - 0.625)^4 per step.
+    let o = run_fmu("CStiff2", &["--step", "0.05", "--retry-discarded", "3"]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "{err}");
+    assert!(
+        err.contains("component \"CStiff2\" discarded 12 steps, each retried from its saved state in two halves"),
+        "{err}"
+    );
+    let csv = String::from_utf8_lossy(&o.stdout);
+    let x: Vec<f64> = csv
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').nth(1).unwrap().parse().unwrap())
+        .collect();
+    assert_eq!(x.len(), 5);
+    for (k, v) in x.iter().enumerate() {
+        let want = 0.375f64.powi(4 * k as i32);
+        assert!(
+            (v - want).abs() <= 1e-12 * want,
+            "x[{k}] = {v}, want {want}"
+        );
+    }
+    // Without retries, or with too few halvings, the discard ends the run by name.
+    fails_with(
+        &run_fmu("CStiff2", &["--step", "0.05"]),
+        &["discarded the step to t = 0.05", "--retry-discarded N"],
+    );
+    fails_with(
+        &run_fmu("CStiff2", &["--step", "0.05", "--retry-discarded", "1"]),
+        &["after 1 halvings"],
+    );
+}

@@ -60,6 +60,10 @@ pub struct Args {
     /// Use FMI 3 event mode with FMUs that have it (events handled by the master).
     #[arg(long)]
     pub event_mode: bool,
+    /// Retry a step an FMU discards from the state saved before it, in two
+    /// halves, up to N halvings deep (FMUs that can get and set their state).
+    #[arg(long, value_name = "N", default_value_t = 0)]
+    pub retry_discarded: u32,
 }
 
 pub fn run(args: Args, prog: &str) -> Result<(), Box<dyn std::error::Error>> {
@@ -115,6 +119,7 @@ pub fn run(args: Args, prog: &str) -> Result<(), Box<dyn std::error::Error>> {
     }
     opts.record_every = args.record_every;
     opts.early_return = args.early_return;
+    opts.retry_discarded = args.retry_discarded;
     opts.instance = InstanceOptions {
         log_sink: Arc::new(StderrSink),
         log_level: args.log_level,
@@ -156,6 +161,11 @@ pub fn run(args: Args, prog: &str) -> Result<(), Box<dyn std::error::Error>> {
                 stats.real_time_factor(start),
                 stats.init_iterations
             );
+            for (who, n) in &stats.retried {
+                eprintln!(
+                    "{prog}: component \"{who}\" discarded {n} steps, each retried from its saved state in two halves"
+                );
+            }
             if let Some((who, at)) = &stats.terminated_by {
                 eprintln!("{prog}: component \"{who}\" ended the simulation at t = {at} s");
             }
