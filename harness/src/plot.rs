@@ -1,5 +1,5 @@
-//! What every PNG the harness draws shares (the kinematics heat map and the
-//! report figures): text in the embedded DejaVu Sans registered as
+//! What every PNG the harness draws shares (the kinematics heat map, the
+//! sweep's loss-of-control map and the report figures): text in the embedded DejaVu Sans registered as
 //! "sans-serif", an RGB bitmap that starts white, written as an 8-bit RGB PNG.
 
 use std::path::Path;

@@ -6,7 +6,6 @@
 use std::path::Path;
 
 use plotters::prelude::*;
-use plotters::style::FontStyle;
 
 use super::{Row, SweepError, SweepSpec};
 use crate::experiment::Variant;
@@ -112,40 +111,22 @@ pub fn draw_map(spec: &SweepSpec, rows: &[Row], path: &Path) -> Result<(), Sweep
         path: path.to_path_buf(),
         message,
     };
-    static FONT: std::sync::OnceLock<Result<(), String>> = std::sync::OnceLock::new();
-    FONT.get_or_init(|| {
-        plotters::style::register_font("sans-serif", FontStyle::Normal, dejavu::sans::regular())
-            .map_err(|_| "invalid embedded font".to_string())
-    })
-    .clone()
-    .map_err(plot_err)?;
-    let (w, h) = (560 * panels.len() as u32, 560u32);
-    let mut buf = vec![255u8; (w * h * 3) as usize];
-    {
-        let root = BitMapBackend::with_buffer(&mut buf, (w, h)).into_drawing_area();
-        root.fill(&WHITE).map_err(|e| plot_err(e.to_string()))?;
-        let root = root
-            .titled(
-                &format!("sweep {}: {} runs", spec.name, rows.len()),
-                ("sans-serif", 22),
-            )
-            .map_err(|e| plot_err(e.to_string()))?;
+    let size = (560 * panels.len() as u32, 560u32);
+    crate::plot::write_png(path, size, |buf| {
+        let root = BitMapBackend::with_buffer(buf, size).into_drawing_area();
+        root.fill(&WHITE)?;
+        let root = root.titled(
+            &format!("sweep {}: {} runs", spec.name, rows.len()),
+            ("sans-serif", 22),
+        )?;
         let areas = root.split_evenly((1, panels.len()));
         for (area, (title, cs, good)) in areas.iter().zip(&panels) {
-            draw_panel(area, title, ax, ay, xs, ys, cs, *good)
-                .map_err(|e| plot_err(e.to_string()))?;
+            draw_panel(area, title, ax, ay, xs, ys, cs, *good)?;
         }
-        root.present().map_err(|e| plot_err(e.to_string()))?;
-    }
-    let file = std::fs::File::create(path).map_err(|e| plot_err(e.to_string()))?;
-    let mut enc = png::Encoder::new(std::io::BufWriter::new(file), w, h);
-    enc.set_color(png::ColorType::Rgb);
-    enc.set_depth(png::BitDepth::Eight);
-    let mut writer = enc.write_header().map_err(|e| plot_err(e.to_string()))?;
-    writer
-        .write_image_data(&buf)
-        .map_err(|e| plot_err(e.to_string()))?;
-    writer.finish().map_err(|e| plot_err(e.to_string()))
+        root.present()?;
+        Ok(())
+    })
+    .map_err(|e| plot_err(e.to_string()))
 }
 
 #[allow(clippy::too_many_arguments)]
