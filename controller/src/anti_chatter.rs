@@ -11,8 +11,9 @@
 //! term's jump `Kd 2 v_d`.
 //!
 //! - [`AntiChatterMode::Hysteresis`]: the returning branch needs
-//!   `minOmega_a > Omega_lim + band`, i.e. the reference must be clear of
-//!   the threshold by a band before the avoidance is undone. The avoiding
+//!   `minOmega_a > Omega_lim + band` and `minOmega_c > Omega_lim + band`,
+//!   i.e. the reference and the measured pose must be clear of the
+//!   threshold by a band before the avoidance is undone. The avoiding
 //!   branch is unchanged (`minOmega_c < Omega_lim`), so the protection is
 //!   the published one.
 //! - [`AntiChatterMode::Dwell`]: the returning branch waits until no
@@ -31,7 +32,7 @@ pub enum AntiChatterMode {
     /// Algorithm 1 as published.
     #[default]
     Off,
-    /// Return only while `minOmega_a > Omega_lim + band_deg`.
+    /// Return only while `minOmega_a` and `minOmega_c` > `Omega_lim + band_deg`.
     Hysteresis,
     /// Return only after `dwell_cycles` cycles without an avoiding move.
     Dwell,
@@ -126,17 +127,22 @@ impl AntiChatter {
         Ok(())
     }
 
-    /// Whether the returning branch may run this cycle.
+    /// Whether the returning branch may run this cycle (`min_omega_c`:
+    /// `minOmega_c`, `None` without a valid measured pose).
     #[inline]
     pub fn allows_return(
         &self,
         min_omega_a: f64,
+        min_omega_c: f64,
         omega_lim_deg: f64,
         cycles_since_avoiding: u32,
     ) -> bool {
         match self.mode {
             AntiChatterMode::Off => min_omega_a > omega_lim_deg,
-            AntiChatterMode::Hysteresis => min_omega_a > omega_lim_deg + self.band_deg,
+            AntiChatterMode::Hysteresis => {
+                let clear = omega_lim_deg + self.band_deg;
+                min_omega_a > clear && min_omega_c > clear
+            }
             AntiChatterMode::Dwell => {
                 min_omega_a > omega_lim_deg && cycles_since_avoiding >= self.dwell_cycles
             }

@@ -316,6 +316,7 @@ pub fn algorithm1(robot: &Robot, input: &AvoidanceInput<'_>) -> AvoidanceStep {
             if d_iota != [0; 4]
                 && input.anti_chatter.allows_return(
                     input.min_omega_a,
+                    input.measured.map_or(f64::NAN, |(_, oc)| oc.min),
                     lim,
                     input.cycles_since_avoiding,
                 ) =>

@@ -650,7 +650,7 @@
       <Boolean start="true"/>
     </ScalarVariable>
     <!-- Index 148 -->
-    <ScalarVariable name="anti_chatter" valueReference="359" description="Not in the paper (default 0, the published Algorithm 1): 1 hysteresis (return only while minOmega_a &gt; Omega_lim + anti_chatter_band), 2 dwell (return only anti_chatter_dwell cycles after the last avoiding move)" causality="parameter" variability="tunable" initial="exact">
+    <ScalarVariable name="anti_chatter" valueReference="359" description="Not in the paper (default 0, the published Algorithm 1): 1 hysteresis (return only while minOmega_a and minOmega_c &gt; Omega_lim + anti_chatter_band), 2 dwell (return only anti_chatter_dwell cycles after the last avoiding move)" causality="parameter" variability="tunable" initial="exact">
       <Integer start="0"/>
     </ScalarVariable>
     <!-- Index 149 -->

@@ -35,11 +35,12 @@ pub struct Args {
     #[arg(long, default_value = "dist/systems/knee_rotation.ssp")]
     pub system: PathBuf,
     /// Controllers to run: conventional, complemented (published), and the options complemented_gate_c
-    /// (ext_pin also gated on min Omega_c) and complemented_slow_vd (v_d = 4 mm/s).
+    /// (ext_pin also gated on min Omega_c), complemented_slow_vd (v_d = 4 mm/s) and
+    /// complemented_anti_chatter (the anti-chatter hysteresis, v_d = 10 mm/s).
     #[arg(
         long,
         value_delimiter = ',',
-        default_value = "conventional,complemented,complemented_gate_c,complemented_slow_vd"
+        default_value = "conventional,complemented,complemented_gate_c,complemented_slow_vd,complemented_anti_chatter"
     )]
     pub variants: Vec<String>,
     /// Do not try `cargo xtask dist` when the SSP is missing.
@@ -48,7 +49,7 @@ pub struct Args {
 }
 
 fn variant(name: &str) -> Result<Variant, String> {
-    Variant::from_label(name).ok_or_else(|| format!("unknown variant \"{name}\" (conventional, complemented, complemented_gate_c, complemented_slow_vd)"))
+    Variant::from_label(name).ok_or_else(|| format!("unknown variant \"{name}\" (conventional, complemented, complemented_gate_c, complemented_slow_vd, complemented_anti_chatter)"))
 }
 
 /// The workspace root above the current directory (for `cargo xtask dist`).

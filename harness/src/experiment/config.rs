@@ -117,7 +117,18 @@ impl ExperimentConfig {
             } => {
                 let vr = variable.value_reference;
                 let applied = match component {
-                    Component::Controller => self.set_controller(vr, v),
+                    Component::Controller => {
+                        // The tunables without a field here (the wrench
+                        // conditioning, the selected axes, the anti-chatter
+                        // option) by their name, the FMU's and the library's.
+                        self.set_controller(vr, v)
+                            || self
+                                .controller
+                                .tunable
+                                .set_from_text(variable.name, value)
+                                .map(|()| true)
+                                .map_err(|e| ExperimentError::Controller(e.to_string()))?
+                    }
                     Component::Robot => self.set_robot(vr, v),
                     Component::Leg => self.set_leg(vr, v),
                     Component::Experiment => false,

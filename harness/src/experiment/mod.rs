@@ -66,17 +66,21 @@ pub enum Variant {
     /// The published algorithm with `v_d = 4 mm/s` (Table A.1: 10 mm/s), just above the
     /// actuators' average speed in this exercise, as section 4.1 says to set it.
     ComplementedSlowVd,
+    /// Not in the paper, off by default: Table A.1's `v_d` with the anti-chatter
+    /// hysteresis (`anti_chatter = 1`: return only while minOmega_a > Omega_lim + band).
+    ComplementedAntiChatter,
 }
 
 /// `v_d` of [`Variant::ComplementedSlowVd`] (m/s).
 pub const SLOW_V_D: f64 = 0.004;
 
 impl Variant {
-    pub const ALL: [Variant; 4] = [
+    pub const ALL: [Variant; 5] = [
         Variant::Conventional,
         Variant::Complemented,
         Variant::ComplementedGateC,
         Variant::ComplementedSlowVd,
+        Variant::ComplementedAntiChatter,
     ];
 
     pub fn from_label(s: &str) -> Option<Variant> {
@@ -89,6 +93,7 @@ impl Variant {
             Variant::Complemented => "complemented",
             Variant::ComplementedGateC => "complemented_gate_c",
             Variant::ComplementedSlowVd => "complemented_slow_vd",
+            Variant::ComplementedAntiChatter => "complemented_anti_chatter",
         }
     }
 
@@ -108,6 +113,11 @@ impl Variant {
                 "controller.avoidance=true",
                 "controller.ext_pin_gate_c=false",
                 "controller.v_d=0.004",
+            ],
+            Variant::ComplementedAntiChatter => &[
+                "controller.avoidance=true",
+                "controller.ext_pin_gate_c=false",
+                "controller.anti_chatter=1",
             ],
         }
     }

@@ -111,7 +111,9 @@ Computed by `controller::metrics`.\n",
 Table A.1's v_d = 10 mm/s), and two options that are not in the paper: `complemented_gate_c` (ext_pin also requires \
 min Ω_c > Ω_lim) and `complemented_slow_vd` (the published algorithm with v_d = 4 mm/s, near the actuators' average \
 speed in this exercise as section 4.1 says to choose it; every Δι step moves tau4 by Kp4·v_d·t_s, 25.5 N at 10 mm/s, \
-which is what drives AVR). See harness/README.md, *Findings*.\n"
+which is what drives AVR), and `complemented_anti_chatter` (Table A.1's v_d with the anti-chatter hysteresis: the \
+returning branch waits until min Ω_a > Ω_lim + 0.5°, so the avoid/return limit cycle under a sustained push does not \
+start). See harness/README.md, *Findings*, and controller/README.md.\n"
     );
     let _ = writeln!(s, "## Loss of control\n\n{LOST_CONTROL_DEFINITION}\n");
     let _ = writeln!(s, "| run | lost control | at (s) | reason | first min Ω_c < Ω_lim (s) | warning time (s) | det J changed sign at (s) | min Ω of the true pose (deg) | min ψ (deg) |");

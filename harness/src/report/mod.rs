@@ -169,6 +169,9 @@ pub fn label_of(t: &RunTable) -> String {
         Some(_) if flag("controller.ext_pin_gate_c").is_some_and(|g| g != 0.0) => {
             "complemented_gate_c".into()
         }
+        Some(_) if flag("controller.anti_chatter").is_some_and(|g| g != 0.0) => {
+            "complemented_anti_chatter".into()
+        }
         Some(_)
             if flag("controller.v_d")
                 .is_some_and(|v| (v - crate::experiment::SLOW_V_D).abs() < 1e-12) =>
@@ -232,6 +235,7 @@ fn run_title(r: &RunReport) -> String {
         "complemented" => "complemented admittance controller (published Algorithm 1)".to_string(),
         "complemented_gate_c" => "complemented, option: ext_pin also gated on min Ω_c".to_string(),
         "complemented_slow_vd" => "complemented (published Algorithm 1), v_d = 4 mm/s".to_string(),
+        "complemented_anti_chatter" => "complemented, option: anti-chatter hysteresis".to_string(),
         other => other.to_string(),
     };
     match r.lost_control_time {

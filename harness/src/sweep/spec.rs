@@ -146,7 +146,7 @@ impl SweepSpec {
                         bad(
                             "variants".into(),
                             format!(
-                                "\"{s}\" is not conventional, complemented, complemented_gate_c or complemented_slow_vd"
+                                "\"{s}\" is not conventional, complemented, complemented_gate_c, complemented_slow_vd or complemented_anti_chatter"
                             ),
                         )
                     })

@@ -433,7 +433,7 @@ model_description::variable_table! {
     SELECTED_Z = 356 => selected(1);
     SELECTED_THETA = 357 => selected(2);
     SELECTED_PSI = 358 => selected(3);
-    ANTI_CHATTER = 359 => Variable::integer("anti_chatter", "Not in the paper (default 0, the published Algorithm 1): 1 hysteresis (return only while minOmega_a > Omega_lim + anti_chatter_band), 2 dwell (return only anti_chatter_dwell cycles after the last avoiding move)")
+    ANTI_CHATTER = 359 => Variable::integer("anti_chatter", "Not in the paper (default 0, the published Algorithm 1): 1 hysteresis (return only while minOmega_a and minOmega_c > Omega_lim + anti_chatter_band), 2 dwell (return only anti_chatter_dwell cycles after the last avoiding move)")
         .tunable().start_integer(defaults().tunable.anti_chatter.mode.code());
     ANTI_CHATTER_BAND = 360 => Variable::real("anti_chatter_band", "Hysteresis band above Omega_lim of anti_chatter = 1")
         .tunable().start_real(defaults().tunable.anti_chatter.band_deg).unit(&DEGREE_UNIT).min(0.0).max(MAX_BAND_DEG);
