@@ -8,6 +8,8 @@ use controller::{ExtPinGate, Params};
 use plant::{Effort, KneeRobotParams, LegParams};
 use robot::{Pose, Robot};
 
+use model_description::Variability;
+
 use super::parameter::{Component, Target, Value};
 use super::ExperimentError;
 
@@ -121,13 +123,16 @@ impl ExperimentConfig {
                         // The tunables without a field here (the wrench
                         // conditioning, the selected axes, the anti-chatter
                         // option) by their name, the FMU's and the library's.
+                        // Only the FMU's tunables: a structural parameter
+                        // (geometry, limits) is refused by name below.
                         self.set_controller(vr, v)
-                            || self
-                                .controller
-                                .tunable
-                                .set_from_text(variable.name, value)
-                                .map(|()| true)
-                                .map_err(|e| ExperimentError::Controller(e.to_string()))?
+                            || (variable.variability == Variability::Tunable
+                                && self
+                                    .controller
+                                    .tunable
+                                    .set_from_text(variable.name, value)
+                                    .map(|()| true)
+                                    .map_err(|e| ExperimentError::Controller(e.to_string()))?)
                     }
                     Component::Robot => self.set_robot(vr, v),
                     Component::Leg => self.set_leg(vr, v),
