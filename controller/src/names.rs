@@ -16,29 +16,16 @@ use crate::wrench::{BIAS_NAMES, COM_NAMES, CUTOFF_NAMES, SENSOR_ANGLE_NAMES, SEN
 pub const SELECTED_NAMES: [&str; 4] =
     ["selected_x", "selected_z", "selected_theta", "selected_psi"];
 
-/// Names of the structural parameters (fixed at construction): the
-/// geometry (`RParam`), the joint limits and `t_s`.
-const STRUCTURAL: [&str; 14] = [
-    "R1",
-    "R2",
-    "R3",
-    "d_s",
-    "beta_FD",
-    "beta_FI",
-    "Rm1",
-    "Rm2",
-    "Rm3",
-    "beta_MD",
-    "beta_MI",
-    "spherical_max",
-    "universal_max",
-    "t_s",
-];
+/// Structural parameters (fixed at construction) besides the geometry
+/// (`robot::GEOMETRY_NAMES`) and the joint limits: the passive-joint limits
+/// and `t_s`.
+const STRUCTURAL_OTHER: [&str; 3] = ["spherical_max", "universal_max", "t_s"];
 
 /// The structural parameter of that name, if it is one.
 pub fn structural(name: &str) -> Option<&'static str> {
-    STRUCTURAL
+    robot::GEOMETRY_NAMES
         .iter()
+        .chain(STRUCTURAL_OTHER.iter())
         .chain(Q_MIN_NAMES.iter())
         .chain(Q_MAX_NAMES.iter())
         .find(|n| **n == name)
