@@ -3,7 +3,8 @@
 //! one `.ssp`, 60 000 Jacobi steps of 1 ms, every step's four signals written
 //! as CSV, each tool started as its own process and timed from outside:
 //!
-//! 1. `harness run chain.ssp --output chain.csv` (streamed CSV),
+//! 1. `harness run chain.ssp --output chain.csv` (streamed CSV), supervised
+//!    (the default) and `--in-process`,
 //! 2. FMPy's `fmpy.ssp.simulate_ssp` plus `fmpy.util.write_csv`,
 //! 3. libcosim (libcosimpy) `from_ssp_file` with its file observer (a CSV per
 //!    component with every variable, every step),
@@ -129,23 +130,30 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let script = root.join("cosim/bench/process_chain.py");
     let csv = dir.join("harness.csv");
     let mut best = [f64::INFINITY; 3];
+    let mut in_process = f64::INFINITY;
     let mut startup = [f64::INFINITY; 2];
+    let harness_run = |extra: &[&str]| {
+        let mut c = Command::new(&harness);
+        c.args(["run"])
+            .arg(&ssp)
+            .args([
+                "--step",
+                "0.001",
+                "--stop-time",
+                "60",
+                "--outputs",
+                "src.y,ft1.real_out,ft2.real_out,ft3.real_out",
+            ])
+            .args(extra)
+            .arg("--output")
+            .arg(&csv);
+        c
+    };
     for _ in 0..repeat {
-        best[0] = best[0].min(timed(
-            Command::new(&harness)
-                .args(["run"])
-                .arg(&ssp)
-                .args([
-                    "--step",
-                    "0.001",
-                    "--stop-time",
-                    "60",
-                    "--outputs",
-                    "src.y,ft1.real_out,ft2.real_out,ft3.real_out",
-                    "--output",
-                ])
-                .arg(&csv),
-        )?);
+        // Supervised (the default: the simulation in a child process) and
+        // in this process, one after the other under the same load.
+        best[0] = best[0].min(timed(&mut harness_run(&[]))?);
+        in_process = in_process.min(timed(&mut harness_run(&["--in-process"]))?);
         best[1] = best[1].min(timed(
             Command::new(&python)
                 .arg(&script)
@@ -183,12 +191,22 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             s.map_or("-".to_string(), |s| format!("{s:.3} s"))
         )
     };
-    row("harness run (streamed CSV)", best[0], None);
+    row(
+        "harness run (streamed CSV, supervised child)",
+        best[0],
+        None,
+    );
+    row("harness run --in-process", in_process, None);
     row("FMPy simulate_ssp + write_csv", best[1], Some(startup[0]));
     row(
         "libcosim from_ssp_file + file observer",
         best[2],
         Some(startup[1]),
+    );
+    println!(
+        "supervision costs {:.1} ms per run ({:+.1} %)",
+        (best[0] - in_process) * 1e3,
+        (best[0] / in_process - 1.0) * 100.0
     );
     println!(
         "harness is {:.0}x faster than FMPy and {:.1}x faster than libcosim, whole process",

@@ -165,8 +165,14 @@ pub struct CsvSink<W: Write> {
 impl<W: Write> CsvSink<W> {
     /// Buffers up to 256 kB before writing to `out`.
     pub fn new(out: W) -> CsvSink<W> {
+        CsvSink::with_buffer(out, 1 << 18)
+    }
+
+    /// Buffers up to `bytes` before writing to `out`; 0 hands each row to
+    /// `out` whole, as one write (for a writer that buffers by itself).
+    pub fn with_buffer(out: W, bytes: usize) -> CsvSink<W> {
         CsvSink {
-            out: std::io::BufWriter::with_capacity(1 << 18, out),
+            out: std::io::BufWriter::with_capacity(bytes, out),
             line: String::with_capacity(256),
             rows: 0,
             last_time: None,

@@ -6,3 +6,5 @@ pub mod interrupt;
 pub mod output;
 pub mod progress;
 pub mod run;
+#[cfg(unix)]
+pub mod supervise;

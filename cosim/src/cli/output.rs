@@ -78,6 +78,23 @@ impl Output {
         }
     }
 
+    /// How messages name it: the file's path, or "stdout".
+    pub fn describe(&self) -> String {
+        self.target()
+            .map_or("stdout".to_string(), |p| p.display().to_string())
+    }
+
+    /// The file descriptor the rows are written to (the temporary file, or
+    /// stdout's), shared with a child process forked to write them.
+    #[cfg(unix)]
+    pub fn raw_fd(&self) -> std::os::fd::RawFd {
+        use std::os::fd::AsRawFd;
+        match self {
+            Output::Stdout => std::io::stdout().as_raw_fd(),
+            Output::File(p) => p.file.as_ref().expect("not yet persisted").as_raw_fd(),
+        }
+    }
+
     /// Moves the written file into place (nothing to do for stdout).
     pub fn persist(self) -> Result<(), CosimError> {
         match self {

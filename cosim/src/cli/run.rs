@@ -1,10 +1,15 @@
 //! `run SYSTEM.ssp|FILE.fmu`: simulate, write the CSV, summarise on stderr.
+//!
+//! The arguments, the system and the output file are checked here, before
+//! any FMU is loaded; the simulation itself then runs in a supervised child
+//! process (`super::supervise`) unless `--in-process` is given.
 
+use std::error::Error;
 use std::path::PathBuf;
 use std::sync::Arc;
 
 use crate::input::InputTable;
-use crate::{Algorithm, CosimError, CsvSink, Master, RunOptions, SystemSpec};
+use crate::{Algorithm, CosimError, CsvSink, Master, RowSink, RunOptions, SystemSpec};
 use fmi_import::{InstanceOptions, LogLevel, StderrSink};
 
 use super::interrupt;
@@ -64,9 +69,28 @@ pub struct Args {
     /// halves, up to N halvings deep (FMUs that can get and set their state).
     #[arg(long, value_name = "N", default_value_t = 0)]
     pub retry_discarded: u32,
+    /// Simulate in this process instead of a supervised child process (for
+    /// a debugger; an FMU that crashes or calls exit() then takes the run
+    /// down with it).
+    #[arg(long)]
+    pub in_process: bool,
 }
 
-pub fn run(args: Args, prog: &str) -> Result<(), Box<dyn std::error::Error>> {
+pub fn run(args: Args, prog: &str) -> Result<(), Box<dyn Error>> {
+    let (sys, opts) = plan(&args)?;
+    // Before anything is instantiated: an unwritable path fails here, and
+    // an existing file is replaced only once the run has started.
+    let output = Output::prepare(args.output.as_deref())?;
+    #[cfg(unix)]
+    if !args.in_process {
+        return super::supervise::run(&sys, opts, output, prog);
+    }
+    run_here(&sys, opts, output, prog)
+}
+
+/// The system with its parameters and `--set` values, and the run's
+/// options, every name and number checked.
+fn plan(args: &Args) -> Result<(SystemSpec, RunOptions), Box<dyn Error>> {
     let mut sys = SystemSpec::open(&args.file)?;
     if let Some(p) = &args.parameters {
         for s in crate::ssp::parameter_assignments(p, &args.parameters_component)? {
@@ -126,14 +150,79 @@ pub fn run(args: Args, prog: &str) -> Result<(), Box<dyn std::error::Error>> {
         event_mode_used: args.event_mode,
         ..InstanceOptions::default()
     };
-
-    let (start, stop) = (opts.start_time, opts.stop_time);
-    // Before anything is instantiated: an unwritable path fails here, and
-    // an existing file is replaced only once the run has started.
-    let mut output = Output::prepare(args.output.as_deref())?;
-    interrupt::install();
     opts.cancel = Some(&interrupt::REQUESTED);
-    let master = Master::new(&sys, opts)?;
+    Ok((sys, opts))
+}
+
+/// The simulation in this process.
+pub(crate) fn run_here(
+    sys: &SystemSpec,
+    opts: RunOptions,
+    mut output: Output,
+    prog: &str,
+) -> Result<(), Box<dyn Error>> {
+    interrupt::install();
+    let where_ = output.describe();
+    let outcome = {
+        let mut sink = CsvSink::new(output.writer());
+        simulate(sys, opts, &mut sink, prog, &where_, &mut || {})
+    };
+    match outcome {
+        Outcome::SetUp(error) => Err(error),
+        Outcome::Ran { report, error } => {
+            output.persist()?;
+            for line in report {
+                eprintln!("{line}");
+            }
+            error.map_or(Ok(()), Err)
+        }
+    }
+}
+
+/// A row sink that says how far it got.
+pub(crate) trait Tally: RowSink {
+    fn rows(&self) -> u64;
+    fn last_time(&self) -> Option<f64>;
+}
+
+impl<W: std::io::Write> Tally for CsvSink<W> {
+    fn rows(&self) -> u64 {
+        CsvSink::rows(self)
+    }
+    fn last_time(&self) -> Option<f64> {
+        CsvSink::last_time(self)
+    }
+}
+
+/// How a simulation ended.
+pub(crate) enum Outcome {
+    /// Before the run started (instantiation): nothing of it is kept.
+    SetUp(Box<dyn Error>),
+    /// The run started: its rows are kept and `report` is printed once
+    /// they are in place, then `error`, if any, ends the command.
+    Ran {
+        report: Vec<String>,
+        error: Option<Box<dyn Error>>,
+    },
+}
+
+/// Instantiates the system (`started` is called once that worked), runs it
+/// into `sink` and says how it went; `where_` names the output in messages.
+pub(crate) fn simulate(
+    sys: &SystemSpec,
+    opts: RunOptions,
+    sink: &mut dyn Tally,
+    prog: &str,
+    where_: &str,
+    started: &mut dyn FnMut(),
+) -> Outcome {
+    let start = opts.start_time;
+    let stop = opts.stop_time;
+    let master = match Master::new(sys, opts) {
+        Ok(m) => m,
+        Err(e) => return Outcome::SetUp(Box::new(e)),
+    };
+    started();
     if !master.unrecorded().is_empty() {
         eprintln!(
             "{prog}: not recorded (not a scalar number or boolean): {}",
@@ -141,35 +230,43 @@ pub fn run(args: Args, prog: &str) -> Result<(), Box<dyn std::error::Error>> {
         );
     }
     let mut progress = Progress::new(start, stop);
-    let mut sink = CsvSink::new(output.writer());
-    let outcome = master.run_into(&mut sink, &mut |f| progress.update(f));
+    let outcome = master.run_into(&mut *sink, &mut |f| progress.update(f));
     progress.finish();
     let (rows, last) = (sink.rows(), sink.last_time());
-    let flushed = sink.into_inner().map(drop);
-    let where_ = output
-        .target()
-        .map_or("stdout".to_string(), |p| p.display().to_string());
-    output.persist()?;
-    flushed?;
+    if let Err(e) = sink.finish() {
+        return Outcome::Ran {
+            report: Vec::new(),
+            error: Some(Box::new(CosimError::Write {
+                time: last.unwrap_or(start),
+                source: e,
+            })),
+        };
+    }
+    let mut report = Vec::new();
     match outcome {
         Ok(stats) => {
-            eprintln!(
+            report.push(format!(
                 "{prog}: {} steps, {:.3} s simulated in {:.3} s wall time (real-time factor {:.1}), {} initialization passes",
                 stats.steps,
                 stats.end_time - start,
                 stats.wall.as_secs_f64(),
                 stats.real_time_factor(start),
                 stats.init_iterations
-            );
+            ));
             for (who, n) in &stats.retried {
-                eprintln!(
+                report.push(format!(
                     "{prog}: component \"{who}\" discarded {n} steps, each retried from its saved state in two halves"
-                );
+                ));
             }
             if let Some((who, at)) = &stats.terminated_by {
-                eprintln!("{prog}: component \"{who}\" ended the simulation at t = {at} s");
+                report.push(format!(
+                    "{prog}: component \"{who}\" ended the simulation at t = {at} s"
+                ));
             }
-            Ok(())
+            Outcome::Ran {
+                report,
+                error: None,
+            }
         }
         Err(error) => {
             let upto = last.map_or(String::new(), |t| format!(" up to t = {t} s"));
@@ -179,8 +276,13 @@ pub fn run(args: Args, prog: &str) -> Result<(), Box<dyn std::error::Error>> {
                 }
                 _ => "stopped by the error below".to_string(),
             };
-            eprintln!("{prog}: the run {why}; the {rows} rows{upto} are in {where_}");
-            Err(Box::new(error))
+            report.push(format!(
+                "{prog}: the run {why}; the {rows} rows{upto} are in {where_}"
+            ));
+            Outcome::Ran {
+                report,
+                error: Some(Box::new(error)),
+            }
         }
     }
 }
