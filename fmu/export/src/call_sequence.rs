@@ -46,8 +46,10 @@ pub enum Call {
     Inquiry,
     /// Creates an instance (no instance state yet).
     Instantiate,
-    /// Free, reset, debug logging, FMU state get/set/free: any state, also
-    /// Error (to recover or to clean up).
+    /// Free, reset, debug logging, FMU state get/set/free and
+    /// (de)serialization: any state, also Error (to recover or to clean up;
+    /// FMI 2.0's table allows the state functions in error, FMI 3.0 lists
+    /// SetFMUState).
     Housekeeping,
     /// FMI 2.0 `SetupExperiment`.
     SetupExperiment,
@@ -117,9 +119,9 @@ pub const FMI2: [(&str, Call); 34] = [
     ("fmi2GetFMUstate", Housekeeping),
     ("fmi2SetFMUstate", Housekeeping),
     ("fmi2FreeFMUstate", Housekeeping),
-    ("fmi2SerializedFMUstateSize", Unsupported),
-    ("fmi2SerializeFMUstate", Unsupported),
-    ("fmi2DeSerializeFMUstate", Unsupported),
+    ("fmi2SerializedFMUstateSize", Housekeeping),
+    ("fmi2SerializeFMUstate", Housekeeping),
+    ("fmi2DeSerializeFMUstate", Housekeeping),
     ("fmi2GetDirectionalDerivative", Unsupported),
     ("fmi2SetRealInputDerivatives", Unsupported),
     ("fmi2GetRealOutputDerivatives", Unsupported),
@@ -178,9 +180,9 @@ pub const FMI3: [(&str, Call); 75] = [
     ("fmi3GetFMUState", Housekeeping),
     ("fmi3SetFMUState", Housekeeping),
     ("fmi3FreeFMUState", Housekeeping),
-    ("fmi3SerializedFMUStateSize", Unsupported),
-    ("fmi3SerializeFMUState", Unsupported),
-    ("fmi3DeserializeFMUState", Unsupported),
+    ("fmi3SerializedFMUStateSize", Housekeeping),
+    ("fmi3SerializeFMUState", Housekeeping),
+    ("fmi3DeserializeFMUState", Housekeeping),
     ("fmi3GetDirectionalDerivative", Unsupported),
     ("fmi3GetAdjointDerivative", Unsupported),
     ("fmi3EnterConfigurationMode", Unsupported),

@@ -112,6 +112,64 @@ pub enum FmiError {
     },
     #[error("{function}: the instance is in the error state after an earlier failure; call Reset, SetFMUState or FreeInstance")]
     InErrorState { function: &'static str },
+    #[error("{function}: {source}")]
+    State {
+        function: &'static str,
+        #[source]
+        source: StateError,
+    },
+}
+
+/// Why an FMU state could not be serialized or a byte vector could not be
+/// deserialized into one. Deserialization checks the whole buffer before
+/// anything is built, so a refused buffer changes nothing.
+#[derive(Debug, Error, Clone, PartialEq)]
+pub enum StateError {
+    #[error("the serialized state has {size} bytes, fewer than the {needed} its header declares (truncated)")]
+    Truncated { size: usize, needed: usize },
+    #[error("the serialized state has {size} bytes, more than the {needed} its header declares")]
+    TooLong { size: usize, needed: usize },
+    #[error("not a serialized FMU state of this exporter (the buffer does not start with the magic {expected:?})")]
+    NotAState { expected: &'static str },
+    #[error(
+        "the serialized state is in format version {found}; this FMU reads version {supported}"
+    )]
+    FormatVersion { found: u32, supported: u32 },
+    #[error("the serialized state is corrupted: its CRC-32 is {computed:08x}, the header says {stored:08x}")]
+    Corrupted { stored: u32, computed: u32 },
+    #[error("the state was serialized by FMU {found:?}, not by this FMU {expected:?}")]
+    OtherModel {
+        found: String,
+        expected: &'static str,
+    },
+    #[error("the state was serialized by another version of {model}: instantiationToken/GUID {found} instead of this FMU's {expected}")]
+    OtherVersion {
+        model: &'static str,
+        found: String,
+        expected: String,
+    },
+    #[error("the state's layout (hash {found:016x}) is not this build's layout of {model}'s state (hash {expected:016x}): another version of its internal state")]
+    Layout {
+        model: &'static str,
+        found: u64,
+        expected: u64,
+    },
+    #[error("field {name} of the serialized state holds {value}: {reason}")]
+    BadField {
+        name: &'static str,
+        value: u64,
+        reason: &'static str,
+    },
+    #[error("field {name} lies past the end of the serialized state's payload")]
+    Overrun { name: &'static str },
+    #[error("the payload declares {declared} bytes but its fields take {used}")]
+    PayloadLength { declared: usize, used: usize },
+    #[error("the model could not be rebuilt from the state's parameters: {message}")]
+    Rebuild { message: String },
+    #[error("the buffer has {size} bytes; the serialized state needs {needed} (see SerializedFMUStateSize)")]
+    BufferTooSmall { size: usize, needed: usize },
+    #[error("this model does not serialize its state (canSerializeFMUstate must be false)")]
+    NotSerializable,
 }
 
 impl FmiError {

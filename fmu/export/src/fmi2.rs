@@ -6,9 +6,9 @@
 use std::ffi::c_char;
 
 use fmi_abi::fmi2::{
-    fmi2Boolean, fmi2CallbackFunctions, fmi2CoSimulation, fmi2Component, fmi2FMUstate, fmi2False,
-    fmi2Integer, fmi2LastSuccessfulTime, fmi2ModelExchange, fmi2Real, fmi2Status, fmi2StatusKind,
-    fmi2String, fmi2Terminated, fmi2Type, fmi2TypesPlatform, fmi2Version,
+    fmi2Boolean, fmi2Byte, fmi2CallbackFunctions, fmi2CoSimulation, fmi2Component, fmi2FMUstate,
+    fmi2False, fmi2Integer, fmi2LastSuccessfulTime, fmi2ModelExchange, fmi2Real, fmi2Status,
+    fmi2StatusKind, fmi2String, fmi2Terminated, fmi2Type, fmi2TypesPlatform, fmi2Version,
 };
 use model_description::TableError;
 
@@ -180,6 +180,47 @@ pub unsafe fn free_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstat
     st(unsafe { lifecycle::free_state::<M>(c, KIND, "fmi2FreeFMUstate", state) })
 }
 
+/// # Safety
+/// FMI 2.0 contract.
+pub unsafe fn serialized_fmu_state_size<M: Model>(
+    c: fmi2Component,
+    state: fmi2FMUstate,
+    size: *mut usize,
+) -> fmi2Status {
+    // SAFETY: the importer's arguments as the standard defines them; the body looks the instance and the state up in the registry and checks every pointer before use.
+    st(unsafe {
+        lifecycle::serialized_size::<M>(c, KIND, "fmi2SerializedFMUstateSize", state, size)
+    })
+}
+
+/// # Safety
+/// FMI 2.0 contract.
+pub unsafe fn serialize_fmu_state<M: Model>(
+    c: fmi2Component,
+    state: fmi2FMUstate,
+    bytes: *mut fmi2Byte,
+    n: usize,
+) -> fmi2Status {
+    // SAFETY: the importer's arguments as the standard defines them; the body looks the instance and the state up in the registry and checks every pointer before use.
+    st(unsafe {
+        lifecycle::serialize::<M>(c, KIND, "fmi2SerializeFMUstate", state, bytes.cast(), n)
+    })
+}
+
+/// # Safety
+/// FMI 2.0 contract.
+pub unsafe fn deserialize_fmu_state<M: Model>(
+    c: fmi2Component,
+    bytes: *const fmi2Byte,
+    n: usize,
+    state: *mut fmi2FMUstate,
+) -> fmi2Status {
+    // SAFETY: the importer's arguments as the standard defines them; the body looks the instance up in the registry and checks every pointer before use.
+    st(unsafe {
+        lifecycle::deserialize::<M>(c, KIND, "fmi2DeSerializeFMUstate", bytes.cast(), n, state)
+    })
+}
+
 /// Every function this FMU does not provide: an error naming the capability.
 ///
 /// # Safety
@@ -193,7 +234,6 @@ pub unsafe fn unsupported<M: Model>(
     st(unsafe { lifecycle::unsupported::<M>(c, KIND, function, reason) })
 }
 
-pub const NO_SERIALIZATION: &str = "canSerializeFMUstate is false: FMU states can be kept in memory (GetFMUstate) but not serialized";
 pub const NO_DERIV: &str = "providesDirectionalDerivative is false";
 pub const NO_INPUT_DERIV: &str =
     "canInterpolateInputs is false: inputs are held constant over a step";
@@ -494,21 +534,35 @@ macro_rules! __export_fmi2 {
                 // SAFETY: `c` and `s` are checked by the body before use.
                 unsafe { f::free_fmu_state::<$m>(c, s) }
             }
-            $crate::__fmi2_unsupported!(
-                $m,
-                fmi2SerializedFMUstateSize(_s: fmi2FMUstate, _size: *mut usize),
-                NO_SERIALIZATION
-            );
-            $crate::__fmi2_unsupported!(
-                $m,
-                fmi2SerializeFMUstate(_s: fmi2FMUstate, _b: *mut fmi2Byte, _n: usize),
-                NO_SERIALIZATION
-            );
-            $crate::__fmi2_unsupported!(
-                $m,
-                fmi2DeSerializeFMUstate(_b: *const fmi2Byte, _n: usize, _s: *mut fmi2FMUstate),
-                NO_SERIALIZATION
-            );
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
+                c: fmi2Component,
+                s: fmi2FMUstate,
+                size: *mut usize,
+            ) -> fmi2Status {
+                // SAFETY: `c`, `s` and `size` are checked by the body before use.
+                unsafe { f::serialized_fmu_state_size::<$m>(c, s, size) }
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2SerializeFMUstate(
+                c: fmi2Component,
+                s: fmi2FMUstate,
+                b: *mut fmi2Byte,
+                n: usize,
+            ) -> fmi2Status {
+                // SAFETY: `c`, `s` and `b` are checked by the body before use.
+                unsafe { f::serialize_fmu_state::<$m>(c, s, b, n) }
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
+                c: fmi2Component,
+                b: *const fmi2Byte,
+                n: usize,
+                s: *mut fmi2FMUstate,
+            ) -> fmi2Status {
+                // SAFETY: `c`, `b` and `s` are checked by the body before use.
+                unsafe { f::deserialize_fmu_state::<$m>(c, b, n, s) }
+            }
             $crate::__fmi2_unsupported!(
                 $m,
                 fmi2GetDirectionalDerivative(

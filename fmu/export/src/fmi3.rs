@@ -6,7 +6,7 @@
 use std::ffi::c_char;
 
 use fmi_abi::fmi3::{
-    fmi3Boolean, fmi3FMUState, fmi3Float64, fmi3Instance, fmi3InstanceEnvironment,
+    fmi3Boolean, fmi3Byte, fmi3FMUState, fmi3Float64, fmi3Instance, fmi3InstanceEnvironment,
     fmi3IntermediateUpdateCallback, fmi3LogMessageCallback, fmi3Status, fmi3String,
     fmi3ValueReference, fmi3Version,
 };
@@ -253,6 +253,47 @@ pub unsafe fn do_step<M: Model>(
     })
 }
 
+/// # Safety
+/// FMI 3.0 contract.
+pub unsafe fn serialized_fmu_state_size<M: Model>(
+    instance: fmi3Instance,
+    state: fmi3FMUState,
+    size: *mut usize,
+) -> fmi3Status {
+    // SAFETY: the importer's arguments as the standard defines them; the body looks the instance and the state up in the registry and checks every pointer before use.
+    st(unsafe {
+        lifecycle::serialized_size::<M>(instance, KIND, "fmi3SerializedFMUStateSize", state, size)
+    })
+}
+
+/// # Safety
+/// FMI 3.0 contract.
+pub unsafe fn serialize_fmu_state<M: Model>(
+    instance: fmi3Instance,
+    state: fmi3FMUState,
+    bytes: *mut fmi3Byte,
+    n: usize,
+) -> fmi3Status {
+    // SAFETY: the importer's arguments as the standard defines them; the body looks the instance and the state up in the registry and checks every pointer before use.
+    st(unsafe {
+        lifecycle::serialize::<M>(instance, KIND, "fmi3SerializeFMUState", state, bytes, n)
+    })
+}
+
+/// # Safety
+/// FMI 3.0 contract.
+pub unsafe fn deserialize_fmu_state<M: Model>(
+    instance: fmi3Instance,
+    bytes: *const fmi3Byte,
+    n: usize,
+    state: *mut fmi3FMUState,
+) -> fmi3Status {
+    // SAFETY: the importer's arguments as the standard defines them; the body looks the instance up in the registry and checks every pointer before use.
+    st(unsafe {
+        lifecycle::deserialize::<M>(instance, KIND, "fmi3DeserializeFMUState", bytes, n, state)
+    })
+}
+
 /// Every function this FMU does not provide: an error naming the capability.
 ///
 /// # Safety
@@ -269,8 +310,6 @@ pub unsafe fn unsupported<M: Model>(
 pub const NO_ME: &str = "Model Exchange is not provided; this is a Co-Simulation FMU";
 pub const NO_EVENTS: &str = "hasEventMode is false: the FMU has no event mode and no clocks";
 pub const NO_CONFIG: &str = "the FMU has no structural parameters, so no configuration mode";
-pub const NO_SERIAL: &str =
-    "canSerializeFMUState is false: FMU states can be kept in memory but not serialized";
 pub const NO_DERIV: &str =
     "providesDirectionalDerivatives and providesAdjointDerivatives are false";
 pub const NO_PER_ELEMENT: &str =
@@ -599,21 +638,35 @@ macro_rules! __export_fmi3 {
                 // SAFETY: `i` and `s` are checked by the body before use.
                 unsafe { f::free_fmu_state::<$m>(i, s) }
             }
-            $crate::__fmi3_unsupported!(
-                $m,
-                fmi3SerializedFMUStateSize(_s: fmi3FMUState, _size: *mut usize),
-                NO_SERIAL
-            );
-            $crate::__fmi3_unsupported!(
-                $m,
-                fmi3SerializeFMUState(_s: fmi3FMUState, _b: *mut fmi3Byte, _n: usize),
-                NO_SERIAL
-            );
-            $crate::__fmi3_unsupported!(
-                $m,
-                fmi3DeserializeFMUState(_b: *const fmi3Byte, _n: usize, _s: *mut fmi3FMUState),
-                NO_SERIAL
-            );
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi3SerializedFMUStateSize(
+                i: fmi3Instance,
+                s: fmi3FMUState,
+                size: *mut usize,
+            ) -> fmi3Status {
+                // SAFETY: `i`, `s` and `size` are checked by the body before use.
+                unsafe { f::serialized_fmu_state_size::<$m>(i, s, size) }
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi3SerializeFMUState(
+                i: fmi3Instance,
+                s: fmi3FMUState,
+                b: *mut fmi3Byte,
+                n: usize,
+            ) -> fmi3Status {
+                // SAFETY: `i`, `s` and `b` are checked by the body before use.
+                unsafe { f::serialize_fmu_state::<$m>(i, s, b, n) }
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi3DeserializeFMUState(
+                i: fmi3Instance,
+                b: *const fmi3Byte,
+                n: usize,
+                s: *mut fmi3FMUState,
+            ) -> fmi3Status {
+                // SAFETY: `i`, `b` and `s` are checked by the body before use.
+                unsafe { f::deserialize_fmu_state::<$m>(i, b, n, s) }
+            }
 
             // Partial derivatives
             $crate::__fmi3_unsupported!(

@@ -37,12 +37,12 @@ impl State {
 
 /// What an `fmi*GetFMUState` captures: everything that changes after instantiation.
 pub(crate) struct Snapshot<M> {
-    state: State,
-    values: Values,
-    model: Option<M>,
-    start_time: f64,
-    stop_time: Option<f64>,
-    init_dirty: bool,
+    pub(crate) state: State,
+    pub(crate) values: Values,
+    pub(crate) model: Option<M>,
+    pub(crate) start_time: f64,
+    pub(crate) stop_time: Option<f64>,
+    pub(crate) init_dirty: bool,
 }
 
 pub(crate) struct Instance<M: Model> {

@@ -23,17 +23,21 @@ pub mod reference;
 mod registry;
 pub mod sample_clock;
 pub mod sampled_lag;
+mod state_fields;
+mod state_format;
 mod table;
 mod values;
 
 pub use boundary::CValue;
-pub use error::FmiError;
+pub use error::{FmiError, StateError};
 pub use fmi_abi;
 pub use in_process::InProcess;
 pub use instance::State;
 pub use instance::MAX_COMMUNICATION_STEP;
 pub use logging::Status;
 pub use model_description;
+pub use state_fields::StateFields;
+pub use state_format::{FORMAT_VERSION, MAGIC};
 pub use table::Table;
 pub use values::{Scalar, Values};
 
@@ -77,6 +81,28 @@ pub trait Model: Sized + 'static {
     /// `can_get_and_set_fmu_state: false`).
     fn snapshot(&self) -> Option<Self> {
         None
+    }
+
+    /// Raise it when a field listed by [`Model::state_fields`] keeps its
+    /// name and type but changes its meaning: the layout hash of a
+    /// serialized state covers names, types and lengths, and this number.
+    const STATE_REVISION: u32 = 1;
+
+    /// For `DeserializeFMUState`: the model built from the parameters in
+    /// `values` as [`Model::initialize`] builds it, without writing any
+    /// output; its state then comes from [`Model::state_fields`]. `None` if
+    /// the model cannot be serialized (then the table must say
+    /// `can_serialize_fmu_state: false`).
+    fn rebuild(_values: &Values, _start_time: f64) -> Option<Result<Self, Self::Error>> {
+        None
+    }
+
+    /// Every field of the internal state that is not rebuilt from the
+    /// parameters, one [`StateFields`] call each, in a fixed order that does
+    /// not depend on the values. The one list serves the size, the write,
+    /// the read and the layout hash of `SerializeFMUState`.
+    fn state_fields(&mut self, _fields: &mut StateFields) -> Result<(), StateError> {
+        Err(StateError::NotSerializable)
     }
 }
 

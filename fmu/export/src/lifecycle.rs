@@ -8,11 +8,12 @@ use std::ffi::{c_char, c_void, CStr};
 
 use model_description::TableError;
 
-use crate::boundary::{guarded, slice, with_instance};
+use crate::boundary::{guarded, slice, slice_mut, with_instance};
 use crate::error::FmiError;
 use crate::instance::{Instance, Snapshot};
 use crate::logging::{early_error, Log, Sink, Status};
 use crate::registry::{self, Kind};
+use crate::state_format;
 use crate::table::Table;
 use crate::Model;
 
@@ -345,4 +346,130 @@ unsafe fn release_state<M: Model>(
     // SAFETY: non-null pointer to the importer's handle.
     unsafe { *state = std::ptr::null_mut() };
     Ok(Status::Ok)
+}
+
+/// The state behind an importer's FMU state pointer, if it is a live state of `M`.
+///
+/// # Safety
+/// Only registered pointers are dereferenced; the importer does not use
+/// the state from elsewhere during the call (FMI contract).
+unsafe fn registered_state<'a, M: Model>(
+    function: &'static str,
+    state: *mut c_void,
+) -> Result<&'a mut Snapshot<M>, FmiError> {
+    non_null_state(function, state)?;
+    if !registry::contains(state as usize, TypeId::of::<M>(), Kind::State) {
+        return Err(FmiError::BadArgument {
+            function,
+            argument: "FMUstate",
+            value: format!("{state:p}"),
+            reason: "not a state of this FMU (freed, or never returned by GetFMUstate or DeserializeFMUstate)",
+        });
+    }
+    // SAFETY: registered as a live Box<Snapshot<M>>; see the contract.
+    Ok(unsafe { &mut *(state as *mut Snapshot<M>) })
+}
+
+/// Serialization needs both capability flags (FMI 2.0 section 2.1.8, FMI
+/// 3.0 section 2.2.6.6).
+fn require_serialization<M: Model>(
+    inst: &Instance<M>,
+    function: &'static str,
+) -> Result<(), FmiError> {
+    let caps = &inst.table.description.info.capabilities;
+    if !(caps.can_get_and_set_fmu_state && caps.can_serialize_fmu_state) {
+        return Err(FmiError::Unsupported {
+            function,
+            reason: "canSerializeFMUstate is false for this FMU",
+        });
+    }
+    Ok(())
+}
+
+fn state_error(function: &'static str) -> impl Fn(crate::error::StateError) -> FmiError {
+    move |source| FmiError::State { function, source }
+}
+
+/// SerializedFMUstateSize.
+///
+/// # Safety
+/// `state` is any pointer (only registered states are used); `size` is
+/// null or writable.
+pub(crate) unsafe fn serialized_size<M: Model>(
+    ptr: *mut c_void,
+    kind: Kind,
+    function: &'static str,
+    state: *mut c_void,
+    size: *mut usize,
+) -> Status {
+    // SAFETY: `ptr` is dereferenced only after the registry confirms a live instance of `M` (with_instance); `state` only if registered, `size` only if non-null.
+    unsafe {
+        with_instance::<M>(ptr, kind, function, |inst| {
+            require_serialization(inst, function)?;
+            let snap = registered_state::<M>(function, state)?;
+            if size.is_null() {
+                return Err(FmiError::NullPointer {
+                    function,
+                    argument: "size",
+                });
+            }
+            let n = state_format::size(inst.table, snap).map_err(state_error(function))?;
+            *size = n;
+            Ok(Status::Ok)
+        })
+    }
+}
+
+/// SerializeFMUstate: writes into the importer's buffer, allocating nothing.
+///
+/// # Safety
+/// `bytes` points to `n` writable bytes (FMI contract); `state` as in
+/// [`serialized_size`].
+pub(crate) unsafe fn serialize<M: Model>(
+    ptr: *mut c_void,
+    kind: Kind,
+    function: &'static str,
+    state: *mut c_void,
+    bytes: *mut u8,
+    n: usize,
+) -> Status {
+    // SAFETY: `ptr` is dereferenced only after the registry confirms a live instance of `M` (with_instance); `state` only if registered; `bytes` through a checked slice of the importer's length.
+    unsafe {
+        with_instance::<M>(ptr, kind, function, |inst| {
+            require_serialization(inst, function)?;
+            let snap = registered_state::<M>(function, state)?;
+            let out = slice_mut(function, "serializedState", bytes, n)?;
+            state_format::write(inst.table, snap, out).map_err(state_error(function))?;
+            Ok(Status::Ok)
+        })
+    }
+}
+
+/// DeSerializeFMUstate: a new FMU state from the bytes, after every check
+/// of the format; the instance itself is not touched (SetFMUstate applies it).
+///
+/// # Safety
+/// `bytes` points to `n` readable bytes (FMI contract); `state` is null or
+/// points to the importer's state handle.
+pub(crate) unsafe fn deserialize<M: Model>(
+    ptr: *mut c_void,
+    kind: Kind,
+    function: &'static str,
+    bytes: *const u8,
+    n: usize,
+    state: *mut *mut c_void,
+) -> Status {
+    // SAFETY: `ptr` is dereferenced only after the registry confirms a live instance of `M` (with_instance); `bytes` through a checked slice of the importer's length, `state` only if non-null.
+    unsafe {
+        with_instance::<M>(ptr, kind, function, |inst| {
+            require_serialization(inst, function)?;
+            non_null_state(function, state)?;
+            let input = slice(function, "serializedState", bytes, n)?;
+            let snap = state_format::read::<M>(inst.table, input).map_err(state_error(function))?;
+            let p = Box::into_raw(Box::new(snap));
+            registry::insert(p as usize, TypeId::of::<M>(), Kind::State);
+            *state = p as *mut c_void;
+            Ok(Status::Ok)
+        })
+    }
 }

@@ -42,4 +42,14 @@ impl SampleClock {
     pub fn cycles(&self) -> u64 {
         self.next
     }
+
+    /// The clock's state for a serialized FMU state: the cycle count (the
+    /// start and period are rebuilt from the parameters).
+    pub fn state_fields(
+        &mut self,
+        name: &'static str,
+        f: &mut crate::StateFields,
+    ) -> Result<(), crate::StateError> {
+        f.u64(name, &mut self.next)
+    }
 }

@@ -3,7 +3,11 @@
 //! instantiation, and the start values an instance begins with and returns
 //! to on reset.
 
+use std::sync::OnceLock;
+
 use model_description::{Causality, FmuDescription, TableError, VarType, Variability, Variable};
+
+use crate::error::StateError;
 
 use crate::values::Values;
 
@@ -29,6 +33,9 @@ pub struct Table {
     pub(crate) start: Values,
     /// Value references of the Real outputs, checked finite after each step.
     pub(crate) real_outputs: Vec<u32>,
+    /// The layout hash of this FMU's serialized state, computed once from
+    /// a model built from the start values (`state_format`).
+    pub(crate) state_layout: OnceLock<Result<u64, StateError>>,
 }
 
 impl Table {
@@ -61,6 +68,7 @@ impl Table {
             .map(|v| v.value_reference)
             .collect();
         Ok(Table {
+            state_layout: OnceLock::new(),
             real_outputs,
             guid,
             start: Values::from_description(&description),

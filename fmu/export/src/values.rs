@@ -5,6 +5,9 @@
 
 use model_description::{FmuDescription, Start, VarType, TIME_VALUE_REFERENCE};
 
+use crate::error::StateError;
+use crate::state_fields::StateFields;
+
 /// Values of one instance. Slots whose value reference belongs to another
 /// type (or to no variable) are unused; value references are small and dense.
 #[derive(Debug, Clone, PartialEq)]
@@ -46,6 +49,14 @@ impl Values {
         self.real.copy_from_slice(&other.real);
         self.integer.copy_from_slice(&other.integer);
         self.boolean.copy_from_slice(&other.boolean);
+    }
+
+    /// Every slot, for a serialized FMU state (the lengths are the table's,
+    /// and enter the layout hash).
+    pub(crate) fn state_fields(&mut self, f: &mut StateFields) -> Result<(), StateError> {
+        f.f64s("values.real", &mut self.real)?;
+        f.i32s("values.integer", &mut self.integer)?;
+        f.bools("values.boolean", &mut self.boolean)
     }
 
     /// The current simulation time (value reference 0).

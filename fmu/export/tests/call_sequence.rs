@@ -22,7 +22,7 @@ use fmu_export::call_sequence::{allowed, Call, FMI2, FMI3};
 use fmu_export::model_description::FmuDescription;
 use fmu_export::sampled_lag::table as t;
 use fmu_export::sampled_lag::SampledLag;
-use fmu_export::{Model, State, Values};
+use fmu_export::{Model, State, StateError, StateFields, Values};
 
 use State::{
     Error as Err_, InitializationMode as Init, Instantiated as Inst, StepMode as Step,
@@ -54,6 +54,12 @@ const FMI2_STANDARD: &[(&str, &[State])] = &[
     ("fmi2GetFMUstate", &[Inst, Init, Step, Term, Err_]),
     ("fmi2SetFMUstate", &[Inst, Init, Step, Term, Err_]),
     ("fmi2FreeFMUstate", &[Inst, Init, Step, Term, Err_]),
+    (
+        "fmi2SerializedFMUstateSize",
+        &[Inst, Init, Step, Term, Err_],
+    ),
+    ("fmi2SerializeFMUstate", &[Inst, Init, Step, Term, Err_]),
+    ("fmi2DeSerializeFMUstate", &[Inst, Init, Step, Term, Err_]),
     ("fmi2DoStep", &[Step]),
     ("fmi2GetStatus", &[Step, Term]),
     ("fmi2GetRealStatus", &[Step, Term]),
@@ -79,6 +85,9 @@ const FMI3_STANDARD: &[(&str, &[State])] = &[
     ("fmi3GetFMUState", &[Inst, Init, Step, Term]),
     ("fmi3SetFMUState", &[Inst, Init, Step, Term, Err_]),
     ("fmi3FreeFMUState", &[Inst, Init, Step, Term]),
+    ("fmi3SerializedFMUStateSize", &[Inst, Init, Step, Term]),
+    ("fmi3SerializeFMUState", &[Inst, Init, Step, Term]),
+    ("fmi3DeserializeFMUState", &[Inst, Init, Step, Term]),
     ("fmi3DoStep", &[Step]),
 ];
 
@@ -101,6 +110,21 @@ const FMI3_EXTENSIONS: &[(&str, State, &str)] = &[
         "turning on the trace to diagnose, as FMI 2.0 allows in error",
     ),
     ("fmi3GetFMUState", Err_, "as FMI 2.0 allows in error"),
+    (
+        "fmi3SerializedFMUStateSize",
+        Err_,
+        "as FMI 2.0 allows in error (the state, not the instance, is read)",
+    ),
+    (
+        "fmi3SerializeFMUState",
+        Err_,
+        "as FMI 2.0 allows in error (the state, not the instance, is read)",
+    ),
+    (
+        "fmi3DeserializeFMUState",
+        Err_,
+        "as FMI 2.0 allows in error (a new state; SetFMUState recovers with it)",
+    ),
     (
         "fmi3FreeFMUState",
         Err_,
@@ -227,6 +251,12 @@ impl Model for Failing {
     }
     fn snapshot(&self) -> Option<Self> {
         self.0.snapshot().map(Failing)
+    }
+    fn rebuild(v: &Values, start: f64) -> Option<Result<Self, Self::Error>> {
+        SampledLag::rebuild(v, start).map(|r| r.map(Failing))
+    }
+    fn state_fields(&mut self, f: &mut StateFields) -> Result<(), StateError> {
+        self.0.state_fields(f)
     }
 }
 
@@ -393,6 +423,26 @@ mod fmi3_walk {
                     }
                     st
                 }
+                "fmi3SerializeFMUState" => {
+                    // Get a state, serialize it, deserialize the bytes: every step must succeed.
+                    let st = fmi3GetFMUState(f.i, &mut s);
+                    if st != OK {
+                        return st;
+                    }
+                    let mut n = 0;
+                    let mut st = fmi3SerializedFMUStateSize(f.i, s, &mut n);
+                    let mut buf = vec![0u8; n];
+                    if st == OK {
+                        st = fmi3SerializeFMUState(f.i, s, buf.as_mut_ptr(), n);
+                    }
+                    let mut back = null_mut();
+                    if st == OK {
+                        st = fmi3DeserializeFMUState(f.i, buf.as_ptr(), n, &mut back);
+                        assert_eq!(fmi3FreeFMUState(f.i, &mut back), OK);
+                    }
+                    assert_eq!(fmi3FreeFMUState(f.i, &mut s), OK);
+                    st
+                }
                 "fmi3Reset" => fmi3Reset(f.i),
                 other => panic!("no representative call for {other}"),
             }
@@ -421,6 +471,7 @@ fn every_call_succeeds_exactly_in_the_states_the_table_allows() {
         "fmi3GetFloat64",
         "fmi3SetFloat64",
         "fmi3GetFMUState",
+        "fmi3SerializeFMUState",
         "fmi3Reset",
     ];
     for state in State::ALL {

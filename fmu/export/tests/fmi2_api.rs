@@ -396,7 +396,7 @@ fn fmu_state_rolls_back_and_can_be_reused_and_freed() {
         unsafe { fmi2SerializedFMUstateSize(f.c, s_before, &mut size) },
         ERROR
     );
-    assert!(f.cap.contains("canSerializeFMUstate is false"));
+    assert!(f.cap.contains("not a state of this FMU"));
 }
 
 #[test]

@@ -10,7 +10,7 @@ use model_description::FmuDescription;
 use thiserror::Error;
 
 use crate::sample_clock::SampleClock;
-use crate::{Model, Values};
+use crate::{Model, StateError, StateFields, Values};
 
 #[derive(Debug, Error, Clone, PartialEq)]
 pub enum LagError {
@@ -26,6 +26,15 @@ pub struct SampledLag {
 }
 
 impl SampledLag {
+    /// At `y0`, before its first sample.
+    fn new(values: &Values, start_time: f64) -> SampledLag {
+        SampledLag {
+            clock: SampleClock::new(start_time, values.real(t::T_S)),
+            y: values.real(t::Y0),
+            cycles: 0,
+        }
+    }
+
     fn write_outputs(&self, values: &mut Values) {
         values.set_real(t::Y, self.y);
         values.set_integer(t::CYCLES, self.cycles);
@@ -57,11 +66,7 @@ impl Model for SampledLag {
     }
 
     fn initialize(values: &mut Values, start_time: f64) -> Result<Self, LagError> {
-        let lag = SampledLag {
-            clock: SampleClock::new(start_time, values.real(t::T_S)),
-            y: values.real(t::Y0),
-            cycles: 0,
-        };
+        let lag = SampledLag::new(values, start_time);
         lag.write_outputs(values);
         Ok(lag)
     }
@@ -78,5 +83,15 @@ impl Model for SampledLag {
 
     fn snapshot(&self) -> Option<Self> {
         Some(self.clone())
+    }
+
+    fn rebuild(values: &Values, start_time: f64) -> Option<Result<Self, LagError>> {
+        Some(Ok(SampledLag::new(values, start_time)))
+    }
+
+    fn state_fields(&mut self, f: &mut StateFields) -> Result<(), StateError> {
+        self.clock.state_fields("clock.next", f)?;
+        f.f64("y", &mut self.y)?;
+        f.i32("cycles", &mut self.cycles)
     }
 }
