@@ -129,23 +129,38 @@ pub enum StepError {
 }
 
 /// Omega of the last valid `X_c`, held while `X_c` has no kinematics.
-#[derive(Clone, Copy, Debug, Default)]
-struct OmegaHold {
-    omega: [f64; 6],
-    min: f64,
-    pair: u8,
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct OmegaHold {
+    pub omega: [f64; 6],
+    pub min: f64,
+    pub pair: u8,
 }
 
-#[derive(Clone, Copy, Debug)]
-struct LoopState {
-    cycle: u64,
-    d_iota: [i32; 4],
-    cycles_since_avoiding: u32,
-    pd: PdState,
-    last_tau_g: Option<[f64; 4]>,
-    last_q_a: Option<[f64; 4]>,
-    last_omega_c: OmegaHold,
-    wrench: ConditionerState,
+/// The loop's state from one cycle to the next.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LoopState {
+    pub cycle: u64,
+    pub d_iota: [i32; 4],
+    pub cycles_since_avoiding: u32,
+    pub pd: PdState,
+    pub last_tau_g: Option<[f64; 4]>,
+    pub last_q_a: Option<[f64; 4]>,
+    pub last_omega_c: OmegaHold,
+    pub wrench: ConditionerState,
+}
+
+/// Everything a controller carries from one cycle to the next besides its
+/// parameters (from which the discretisation and filter coefficients
+/// follow): what saving and restoring a controller mid-run needs.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ControllerMemory {
+    /// The admittance filter's state (DeltaX and its rate per axis).
+    pub admittance: [[f64; 2]; 4],
+    pub loop_state: LoopState,
+    /// The outputs of the last cycle (held until the next).
+    pub outputs: Outputs,
+    /// A tare asked for and not yet taken.
+    pub tare_pending: bool,
 }
 
 impl LoopState {
@@ -271,6 +286,25 @@ impl Controller {
     /// a reset.
     pub fn tare(&mut self) {
         self.tare_pending = true;
+    }
+
+    /// What the controller carries from cycle to cycle (see [`ControllerMemory`]).
+    pub fn memory(&self) -> ControllerMemory {
+        ControllerMemory {
+            admittance: self.admittance.state(),
+            loop_state: self.state,
+            outputs: self.outputs,
+            tare_pending: self.tare_pending,
+        }
+    }
+
+    /// Continue from `memory`, saved from a controller with the same
+    /// parameters: the next cycles are those the saved controller would run.
+    pub fn restore_memory(&mut self, memory: ControllerMemory) {
+        self.admittance.set_state(memory.admittance);
+        self.state = memory.loop_state;
+        self.outputs = memory.outputs;
+        self.tare_pending = memory.tare_pending;
     }
 
     /// Back to the state after construction (parameters kept).

@@ -52,7 +52,10 @@ pub mod wrench;
 pub use admittance::{AdmittanceModel, AxisZoh};
 pub use anti_chatter::{AntiChatter, AntiChatterMode};
 pub use avoidance::{AvoidanceReport, Branch, Candidate, M_AV};
-pub use controller::{Controller, Inputs, Outputs, Status, StepError, INPUT_NAMES};
+pub use controller::{
+    Controller, ControllerMemory, Inputs, LoopState, OmegaHold, Outputs, Status, StepError,
+    INPUT_NAMES,
+};
 pub use metrics::{
     avoidance_periods, metrics, Metrics, MetricsError, Period, PeriodMetrics, RunView,
 };

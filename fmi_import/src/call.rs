@@ -16,6 +16,23 @@ pub(crate) type StateOut = unsafe extern "C" fn(*mut c_void, *mut *mut c_void) -
 /// fmi2/fmi3 SetFMUstate: (instance, state).
 pub(crate) type StateIn = unsafe extern "C" fn(*mut c_void, *mut c_void) -> c_int;
 
+/// fmi2/fmi3 SerializedFMUstateSize: (instance, state, out size).
+pub(crate) type StateSize = unsafe extern "C" fn(*mut c_void, *mut c_void, *mut usize) -> c_int;
+/// fmi2/fmi3 SerializeFMUstate: (instance, state, buffer, size); the byte
+/// type is the standard's (`char` in FMI 2.0, `uint8_t` in FMI 3.0).
+pub(crate) type StateWrite<B> =
+    unsafe extern "C" fn(*mut c_void, *mut c_void, *mut B, usize) -> c_int;
+/// fmi2/fmi3 DeSerializeFMUstate: (instance, bytes, size, out state).
+pub(crate) type StateRead<B> =
+    unsafe extern "C" fn(*mut c_void, *const B, usize, *mut *mut c_void) -> c_int;
+
+/// The names of a standard's three serialization functions.
+pub(crate) struct SerializationNames {
+    pub size: &'static str,
+    pub write: &'static str,
+    pub read: &'static str,
+}
+
 /// The state of one instance's calls that both standards keep alike.
 pub(crate) struct Calls {
     /// The FMU keeps a pointer to it for its whole life (its environment).
@@ -166,6 +183,60 @@ impl Calls {
         let raw = unsafe { f(instance, &mut p) };
         self.live_states.retain(|s| *s != state);
         self.check(raw, function).map(|_| ())
+    }
+
+    /// SerializedFMUstateSize, then SerializeFMUstate into a buffer of
+    /// exactly that size: the state's bytes.
+    pub(crate) fn serialize_state<B>(
+        &mut self,
+        names: &SerializationNames,
+        (size, write): (Option<StateSize>, Option<StateWrite<B>>),
+        instance: *mut c_void,
+        state: *mut c_void,
+    ) -> Result<Vec<u8>> {
+        self.ensure_alive(names.size)?;
+        let size = size.ok_or_else(|| self.unsupported(names.size))?;
+        let write = write.ok_or_else(|| self.unsupported(names.write))?;
+        let mut n = 0usize;
+        // SAFETY: `size` is this API's function of the binary that created `instance`, which is live; `state` came from it; the out pointer is a local.
+        let raw = unsafe { size(instance, state, &mut n) };
+        self.check(raw, names.size)?;
+        let mut bytes = vec![0u8; n];
+        // SAFETY: as above; the buffer has the `n` bytes the FMU asked for,
+        // and `B` is a one-byte type (char / uint8_t).
+        let raw = unsafe { write(instance, state, bytes.as_mut_ptr().cast::<B>(), n) };
+        self.check(raw, names.write)?;
+        Ok(bytes)
+    }
+
+    /// DeSerializeFMUstate: a new state from `bytes`, freed with the
+    /// instance unless freed before.
+    pub(crate) fn deserialize_state<B>(
+        &mut self,
+        names: &SerializationNames,
+        read: Option<StateRead<B>>,
+        instance: *mut c_void,
+        bytes: &[u8],
+    ) -> Result<*mut c_void> {
+        self.ensure_alive(names.read)?;
+        let read = read.ok_or_else(|| self.unsupported(names.read))?;
+        let mut state = std::ptr::null_mut();
+        // SAFETY: `read` is this API's function of the binary that created
+        // `instance`, which is live; `bytes` is a live slice of one-byte
+        // values of the given length; the out pointer is a local.
+        let raw = unsafe {
+            read(
+                instance,
+                bytes.as_ptr().cast::<B>(),
+                bytes.len(),
+                &mut state,
+            )
+        };
+        self.check(raw, names.read)?;
+        if !state.is_null() {
+            self.live_states.push(state);
+        }
+        Ok(state)
     }
 
     /// `values` as C strings, kept in `store` until the next call (the FMU

@@ -10,7 +10,7 @@ use fmi_abi::fmi2::{
 };
 use libloading::Library;
 
-use crate::call::{api_table, c_string, owned_strings, Calls};
+use crate::call::{api_table, c_string, owned_strings, Calls, SerializationNames};
 use crate::error::{Error, Result};
 use crate::logging::{deliver_to_env, LogContext};
 use crate::status::Status;
@@ -71,12 +71,21 @@ api_table! {
         get_fmu_state: fmi2GetFMUstate;
         set_fmu_state: fmi2SetFMUstate;
         free_fmu_state: fmi2FreeFMUstate;
+        serialized_fmu_state_size: fmi2SerializedFMUstateSize;
+        serialize_fmu_state: fmi2SerializeFMUstate;
+        deserialize_fmu_state: fmi2DeSerializeFMUstate;
         get_boolean_status: fmi2GetBooleanStatus;
         get_real_status: fmi2GetRealStatus;
     }
 }
 
 const BOOL_CHUNK: usize = 64;
+
+const SERIALIZATION: SerializationNames = SerializationNames {
+    size: "fmi2SerializedFMUstateSize",
+    write: "fmi2SerializeFMUstate",
+    read: "fmi2DeSerializeFMUstate",
+};
 
 /// A saved FMU state (fmi2GetFMUstate); free it with [`Instance2::free_fmu_state`]
 /// or leave it to fmi2FreeInstance.
@@ -396,6 +405,31 @@ impl Instance2 {
     pub fn free_fmu_state(&mut self, state: FmuState2) -> Result<()> {
         let (f, c) = (self.api.free_fmu_state, self.component);
         self.calls.free_state("fmi2FreeFMUstate", f, c, state.0)
+    }
+
+    /// Whether the FMU exports the three serialization functions.
+    pub fn can_serialize_state(&self) -> bool {
+        self.api.serialized_fmu_state_size.is_some()
+            && self.api.serialize_fmu_state.is_some()
+            && self.api.deserialize_fmu_state.is_some()
+    }
+
+    /// The bytes of `state` (fmi2SerializedFMUstateSize and fmi2SerializeFMUstate).
+    pub fn serialize_fmu_state(&mut self, state: &FmuState2) -> Result<Vec<u8>> {
+        let f = (
+            self.api.serialized_fmu_state_size,
+            self.api.serialize_fmu_state,
+        );
+        self.calls
+            .serialize_state(&SERIALIZATION, f, self.component, state.0)
+    }
+
+    /// A new state from bytes that fmi2SerializeFMUstate wrote (fmi2DeSerializeFMUstate).
+    pub fn deserialize_fmu_state(&mut self, bytes: &[u8]) -> Result<FmuState2> {
+        let f = self.api.deserialize_fmu_state;
+        self.calls
+            .deserialize_state(&SERIALIZATION, f, self.component, bytes)
+            .map(FmuState2)
     }
 }
 

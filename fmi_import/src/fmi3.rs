@@ -7,7 +7,7 @@ use std::sync::Arc;
 use fmi_abi::fmi3::{fmi3Instance, fmi3Status, fmi3ValueReference};
 use libloading::Library;
 
-use crate::call::{api_table, c_string, owned_strings, Calls};
+use crate::call::{api_table, c_string, owned_strings, Calls, SerializationNames};
 use crate::error::{Error, Result};
 use crate::logging::{deliver_to_env, LogContext};
 use crate::status::Status;
@@ -69,8 +69,17 @@ api_table! {
         get_fmu_state: fmi3GetFMUState;
         set_fmu_state: fmi3SetFMUState;
         free_fmu_state: fmi3FreeFMUState;
+        serialized_fmu_state_size: fmi3SerializedFMUStateSize;
+        serialize_fmu_state: fmi3SerializeFMUState;
+        deserialize_fmu_state: fmi3DeserializeFMUState;
     }
 }
+
+const SERIALIZATION: SerializationNames = SerializationNames {
+    size: "fmi3SerializedFMUStateSize",
+    write: "fmi3SerializeFMUState",
+    read: "fmi3DeserializeFMUState",
+};
 
 /// A saved FMU state (fmi3GetFMUState).
 #[derive(Debug)]
@@ -477,6 +486,31 @@ impl Instance3 {
     pub fn free_fmu_state(&mut self, state: FmuState3) -> Result<()> {
         let (f, c) = (self.api.free_fmu_state, self.inst);
         self.calls.free_state("fmi3FreeFMUState", f, c, state.0)
+    }
+
+    /// Whether the FMU exports the three serialization functions.
+    pub fn can_serialize_state(&self) -> bool {
+        self.api.serialized_fmu_state_size.is_some()
+            && self.api.serialize_fmu_state.is_some()
+            && self.api.deserialize_fmu_state.is_some()
+    }
+
+    /// The bytes of `state` (fmi3SerializedFMUStateSize and fmi3SerializeFMUState).
+    pub fn serialize_fmu_state(&mut self, state: &FmuState3) -> Result<Vec<u8>> {
+        let f = (
+            self.api.serialized_fmu_state_size,
+            self.api.serialize_fmu_state,
+        );
+        self.calls
+            .serialize_state(&SERIALIZATION, f, self.inst, state.0)
+    }
+
+    /// A new state from bytes that fmi3SerializeFMUState wrote (fmi3DeserializeFMUState).
+    pub fn deserialize_fmu_state(&mut self, bytes: &[u8]) -> Result<FmuState3> {
+        let f = self.api.deserialize_fmu_state;
+        self.calls
+            .deserialize_state(&SERIALIZATION, f, self.inst, bytes)
+            .map(FmuState3)
     }
 }
 

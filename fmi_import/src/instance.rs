@@ -344,6 +344,32 @@ impl Instance {
             (s, _) => Err(s.other_version("freeFMUState")),
         }
     }
+
+    /// Whether the FMU exports the serialization functions (its
+    /// modelDescription's `canSerializeFMUstate` says whether they work).
+    pub fn can_serialize_state(&self) -> bool {
+        both!(self, i => i.can_serialize_state())
+    }
+
+    /// The bytes of `state` (SerializedFMUstateSize + SerializeFMUstate),
+    /// to keep it beyond the process or hand it to another instance.
+    pub fn serialize_fmu_state(&mut self, state: &FmuState) -> Result<Vec<u8>> {
+        match (self, state) {
+            (Instance::V2(i), FmuState::V2(s)) => i.serialize_fmu_state(s),
+            (Instance::V3(i), FmuState::V3(s)) => i.serialize_fmu_state(s),
+            (s, _) => Err(s.other_version("serializeFMUState")),
+        }
+    }
+
+    /// A new state of this instance from serialized bytes
+    /// (DeSerializeFMUstate); apply it with [`Instance::set_fmu_state`]. The
+    /// FMU checks the bytes; a refusal is an error with the FMU's message.
+    pub fn deserialize_fmu_state(&mut self, bytes: &[u8]) -> Result<FmuState> {
+        match self {
+            Instance::V2(i) => i.deserialize_fmu_state(bytes).map(FmuState::V2),
+            Instance::V3(i) => i.deserialize_fmu_state(bytes).map(FmuState::V3),
+        }
+    }
 }
 
 impl std::fmt::Debug for Instance {

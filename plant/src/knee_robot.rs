@@ -6,7 +6,9 @@ use robot::{DynamicsModel, Joints, Pose, Robot, Vector4};
 use crate::drive::Drives;
 use crate::error::PlantError;
 use crate::motion::{self, Energy, Load, MotionError, State, RK4_REAL_LIMIT};
-use crate::sensors::{Encoders, ForceTorque, MotionCapture, SensorParams};
+use crate::sensors::{
+    Encoders, ForceTorque, ForceTorqueMemory, MocapMemory, MotionCapture, SensorParams,
+};
 
 /// Everything that defines a plant before it starts.
 #[derive(Debug, Clone)]
@@ -119,6 +121,27 @@ struct RestPoint {
     state: State,
     load: Load,
     h: f64,
+}
+
+/// Everything a [`KneeRobot`] carries from one step to the next besides
+/// its parameters (from which its dynamics constants and sensor settings
+/// follow): what saving and restoring a plant mid-run needs.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct KneeRobotMemory {
+    /// The rest point noted by the last internal step: `(state, load, h)`.
+    pub rest: Option<(State, Load, f64)>,
+    /// Internal steps integrated and skipped at rest points.
+    pub steps: [u64; 2],
+    /// Whether `outputs.q`, `min_omega`, `det_j` belong to `outputs.x`.
+    pub kinematics_valid: bool,
+    pub state: State,
+    /// Actuators held by static friction at the end of the last internal step.
+    pub held: [bool; 4],
+    pub time: f64,
+    pub load: Load,
+    pub mocap: MocapMemory,
+    pub ft: ForceTorqueMemory,
+    pub outputs: Outputs,
 }
 
 /// The simulated robot.
@@ -234,6 +257,39 @@ impl KneeRobot {
         // A state at rest starts held (breakaway applies), a moving one sliding.
         self.held = [state.xd == Pose::zeros(); 4];
         self.refresh_outputs()
+    }
+
+    /// What the plant carries from step to step (see [`KneeRobotMemory`]).
+    pub fn memory(&self) -> KneeRobotMemory {
+        KneeRobotMemory {
+            rest: self.rest.map(|r| (r.state, r.load, r.h)),
+            steps: self.steps,
+            kinematics_valid: self.kinematics_valid,
+            state: self.state,
+            held: self.held,
+            time: self.time,
+            load: self.load,
+            mocap: self.mocap.memory(),
+            ft: self.ft.memory(),
+            outputs: self.outputs,
+        }
+    }
+
+    /// Continue from `m`, saved from a plant with the same parameters: the
+    /// next steps are those the saved plant would take. A motion-capture
+    /// queue index out of range is refused and nothing changes.
+    pub fn restore_memory(&mut self, m: &KneeRobotMemory) -> Result<(), PlantError> {
+        self.mocap.restore_memory(&m.mocap)?;
+        self.rest = m.rest.map(|(state, load, h)| RestPoint { state, load, h });
+        self.steps = m.steps;
+        self.kinematics_valid = m.kinematics_valid;
+        self.state = m.state;
+        self.held = m.held;
+        self.time = m.time;
+        self.load = m.load;
+        self.ft.restore_memory(&m.ft);
+        self.outputs = m.outputs;
+        Ok(())
     }
 
     /// Advance by `dt` seconds with the inputs held. On error the plant is

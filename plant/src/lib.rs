@@ -13,9 +13,9 @@ pub mod solve4;
 
 pub use drive::{Drive, Drives};
 pub use error::PlantError;
-pub use knee_robot::{KneeRobot, KneeRobotParams, Outputs};
+pub use knee_robot::{KneeRobot, KneeRobotMemory, KneeRobotParams, Outputs};
 pub use leg::{Effort, EffortTable, LegParams, LegWrench, PatientLeg, Push};
 pub use motion::{Energy, Load, State};
 /// The robot model the plant integrates (re-exported for the FMU crates).
 pub use robot;
-pub use sensors::SensorParams;
+pub use sensors::{ForceTorqueMemory, MocapMemory, SensorParams};

@@ -171,7 +171,8 @@ impl Encoders {
     }
 }
 
-const MOCAP_QUEUE: usize = 64;
+/// Frames the motion capture can have in flight.
+pub const MOCAP_QUEUE: usize = 64;
 
 /// Motion capture: a frame of the true pose at every `k / rate`, with
 /// Gaussian noise, delivered `latency` later; the output holds the latest
@@ -205,7 +206,58 @@ pub struct MocapMark {
     output_time: f64,
 }
 
+/// Everything a [`MotionCapture`] carries from one step to the next
+/// besides its settings, to save and restore it mid-run.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MocapMemory {
+    /// The noise generator's state (see `Xoshiro256StarStar::state`).
+    pub rng: ([u64; 4], Option<f64>),
+    pub next_frame: u64,
+    /// Frames in flight: `(exposure time, pose)`, a ring of `queue.len()`
+    /// slots from `head`, `len` of them used.
+    pub queue: [(f64, Pose); MOCAP_QUEUE],
+    pub head: usize,
+    pub len: usize,
+    pub output: Pose,
+    pub output_time: f64,
+}
+
 impl MotionCapture {
+    /// What the motion capture carries from step to step (see [`MocapMemory`]).
+    pub fn memory(&self) -> MocapMemory {
+        MocapMemory {
+            rng: self.rng.state(),
+            next_frame: self.next_frame,
+            queue: self.queue,
+            head: self.head,
+            len: self.len,
+            output: self.output,
+            output_time: self.output_time,
+        }
+    }
+
+    /// Continue from `m`; a `head` or `len` beyond the queue is refused.
+    pub fn restore_memory(&mut self, m: &MocapMemory) -> Result<(), PlantError> {
+        for (name, v) in [("mocap head", m.head), ("mocap len", m.len)] {
+            if v >= MOCAP_QUEUE + usize::from(name == "mocap len") {
+                return Err(PlantError::InvalidParameter {
+                    name: name.into(),
+                    value: v as f64,
+                    reason: "beyond the 64-frame queue",
+                });
+            }
+        }
+        let (s, spare) = m.rng;
+        self.rng = Rng::from_state(s, spare);
+        self.next_frame = m.next_frame;
+        self.queue = m.queue;
+        self.head = m.head;
+        self.len = m.len;
+        self.output = m.output;
+        self.output_time = m.output_time;
+        Ok(())
+    }
+
     /// Remember the present state (see [`MocapMark`]).
     pub fn mark(&self) -> MocapMark {
         MocapMark {
@@ -320,7 +372,31 @@ pub struct ForceTorque {
     rng: Rng,
 }
 
+/// Everything a [`ForceTorque`] sensor carries from one step to the next
+/// besides its settings.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ForceTorqueMemory {
+    /// The tare bias, `None` until taken.
+    pub bias: Option<Vector4<f64>>,
+    pub rng: ([u64; 4], Option<f64>),
+}
+
 impl ForceTorque {
+    /// What the sensor carries from step to step (see [`ForceTorqueMemory`]).
+    pub fn memory(&self) -> ForceTorqueMemory {
+        ForceTorqueMemory {
+            bias: self.bias,
+            rng: self.rng.state(),
+        }
+    }
+
+    /// Continue from `m`.
+    pub fn restore_memory(&mut self, m: &ForceTorqueMemory) {
+        self.bias = m.bias;
+        let (s, spare) = m.rng;
+        self.rng = Rng::from_state(s, spare);
+    }
+
     pub fn new(p: &SensorParams) -> ForceTorque {
         ForceTorque {
             quantization: p.ft_quantization,

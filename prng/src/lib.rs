@@ -66,6 +66,17 @@ impl Xoshiro256StarStar {
         Xoshiro256StarStar { s, spare: None }
     }
 
+    /// The whole state: the four words and the Box-Muller variate waiting
+    /// (if any), to continue a sequence elsewhere with [`Xoshiro256StarStar::from_state`].
+    pub fn state(&self) -> ([u64; 4], Option<f64>) {
+        (self.s, self.spare)
+    }
+
+    /// The generator whose state [`Xoshiro256StarStar::state`] returned.
+    pub fn from_state(s: [u64; 4], spare: Option<f64>) -> Xoshiro256StarStar {
+        Xoshiro256StarStar { s, spare }
+    }
+
     /// The next 64 random bits.
     pub fn next_u64(&mut self) -> u64 {
         let result = self.s[1].wrapping_mul(5).rotate_left(7).wrapping_mul(9);

@@ -12,11 +12,12 @@ pub use admittance_controller_table as table;
 use crate::table as t;
 use controller::robot::{Limits, RParam, Robot};
 use controller::{
-    AdmittanceModel, AntiChatter, AntiChatterMode, Controller, EndEffector, ExtPinGate, Inputs,
-    Outputs, ParamError, Params, StepError, Tunable, WrenchConditioning,
+    AdmittanceModel, AntiChatter, AntiChatterMode, Branch, Candidate, Controller, ControllerMemory,
+    EndEffector, ExtPinGate, Inputs, Outputs, ParamError, Params, StepError, Tunable,
+    WrenchConditioning,
 };
 use fmu_export::sample_clock::SampleClock;
-use fmu_export::{Model, Values};
+use fmu_export::{Model, StateError, StateFields, Values};
 use model_description::FmuDescription;
 use thiserror::Error;
 
@@ -155,24 +156,18 @@ impl Model for AdmittanceControllerFmu {
     /// the inputs as they are then), so every output is a controller state
     /// from initialization on.
     fn initialize(values: &mut Values, start_time: f64) -> Result<Self, ControllerFmuError> {
-        let params = params_from(values)?;
-        let t_s = params.t_s;
-        let mut controller = Controller::new(params)?;
+        let mut fmu = AdmittanceControllerFmu::new(values, start_time)?;
         // A tare asked for at initialization is taken by the first cycle
         // (and shown by the outputs at initialization).
-        let tare_input = values.boolean(t::FT_TARE);
-        if tare_input {
-            controller.tare();
+        fmu.tare_input = values.boolean(t::FT_TARE);
+        if fmu.tare_input {
+            fmu.controller.tare();
         }
-        controller
+        fmu.controller
             .prime(&inputs_from(values))
             .map_err(ControllerFmuError::Prime)?;
-        write_outputs(values, controller.outputs());
-        Ok(AdmittanceControllerFmu {
-            controller,
-            clock: SampleClock::new(start_time, t_s),
-            tare_input,
-        })
+        write_outputs(values, fmu.controller.outputs());
+        Ok(fmu)
     }
 
     fn do_step(&mut self, values: &mut Values, t: f64, h: f64) -> Result<(), ControllerFmuError> {
@@ -203,4 +198,171 @@ impl Model for AdmittanceControllerFmu {
     fn snapshot(&self) -> Option<Self> {
         Some(self.clone())
     }
+
+    fn rebuild(values: &Values, start_time: f64) -> Option<Result<Self, ControllerFmuError>> {
+        Some(AdmittanceControllerFmu::new(values, start_time))
+    }
+
+    fn state_fields(&mut self, f: &mut StateFields) -> Result<(), StateError> {
+        self.clock.state_fields("clock.next", f)?;
+        f.bool("tare_input", &mut self.tare_input)?;
+        let mut m = self.controller.memory();
+        memory_fields(f, &mut m)?;
+        if f.is_reading() {
+            self.controller.restore_memory(m);
+        }
+        Ok(())
+    }
+}
+
+impl AdmittanceControllerFmu {
+    /// The controller at rest from the parameters, before its first cycle.
+    fn new(values: &Values, start_time: f64) -> Result<Self, ControllerFmuError> {
+        let params = params_from(values)?;
+        let t_s = params.t_s;
+        Ok(AdmittanceControllerFmu {
+            controller: Controller::new(params)?,
+            clock: SampleClock::new(start_time, t_s),
+            tare_input: false,
+        })
+    }
+}
+
+/// An enum by its position in `all`: stored as that index.
+fn enum_field<T: Copy + PartialEq>(
+    f: &mut StateFields,
+    name: &'static str,
+    x: &mut T,
+    all: &[T],
+) -> Result<(), StateError> {
+    let mut i = all.iter().position(|v| v == x).unwrap_or(0);
+    f.index(name, &mut i, all.len())?;
+    *x = all[i];
+    Ok(())
+}
+
+const BRANCHES: [Branch; 5] = [
+    Branch::Disabled,
+    Branch::Idle,
+    Branch::Avoiding,
+    Branch::Returning,
+    Branch::NoMeasuredPose,
+];
+
+/// A candidate's kind (the position of its variant) and its Omega (0 unless feasible).
+fn candidate_field(f: &mut StateFields, c: &mut Candidate) -> Result<(), StateError> {
+    let mut kind = match c {
+        Candidate::Unused => 0,
+        Candidate::ActuatorLimit => 1,
+        Candidate::FkFailed => 2,
+        Candidate::JointLimit => 3,
+        Candidate::Feasible { .. } => 4,
+    };
+    let mut omega = c.v_omega();
+    f.index("outputs.avoidance.candidate", &mut kind, 5)?;
+    f.f64("outputs.avoidance.candidate.omega", &mut omega)?;
+    *c = match kind {
+        0 => Candidate::Unused,
+        1 => Candidate::ActuatorLimit,
+        2 => Candidate::FkFailed,
+        3 => Candidate::JointLimit,
+        _ => Candidate::Feasible { omega },
+    };
+    Ok(())
+}
+
+/// An optional index below `bound`, stored as a flag and the index.
+fn option_index(
+    f: &mut StateFields,
+    name: &'static str,
+    x: &mut Option<usize>,
+    bound: usize,
+) -> Result<(), StateError> {
+    let mut some = x.is_some();
+    let mut i = x.unwrap_or(0);
+    f.bool(name, &mut some)?;
+    f.index(name, &mut i, bound)?;
+    *x = some.then_some(i);
+    Ok(())
+}
+
+/// The controller's memory, every field in a fixed order (see `StateFields`).
+fn memory_fields(f: &mut StateFields, m: &mut ControllerMemory) -> Result<(), StateError> {
+    for x in m.admittance.iter_mut() {
+        f.f64s("admittance.state", x)?;
+    }
+    let l = &mut m.loop_state;
+    f.u64("loop.cycle", &mut l.cycle)?;
+    f.i32s("loop.d_iota", &mut l.d_iota)?;
+    f.u32("loop.cycles_since_avoiding", &mut l.cycles_since_avoiding)?;
+    f.option_f64s("loop.pd.prev_error", &mut l.pd.prev_error)?;
+    f.f64s("loop.pd.derivative", &mut l.pd.derivative)?;
+    f.option_f64s("loop.last_tau_g", &mut l.last_tau_g)?;
+    f.option_f64s("loop.last_q_a", &mut l.last_q_a)?;
+    f.f64s("loop.last_omega_c.omega", &mut l.last_omega_c.omega)?;
+    f.f64("loop.last_omega_c.min", &mut l.last_omega_c.min)?;
+    f.u8("loop.last_omega_c.pair", &mut l.last_omega_c.pair)?;
+    f.option_f64s("loop.wrench.filtered", &mut l.wrench.filtered)?;
+    f.f64s("loop.wrench.tare", &mut l.wrench.tare)?;
+    f.bool("tare_pending", &mut m.tare_pending)?;
+    outputs_fields(f, &mut m.outputs)
+}
+
+fn outputs_fields(f: &mut StateFields, o: &mut Outputs) -> Result<(), StateError> {
+    for (name, v) in [
+        ("outputs.x_a", &mut o.x_a),
+        ("outputs.delta_x", &mut o.delta_x),
+        ("outputs.f_conditioned", &mut o.f_conditioned),
+        ("outputs.q_a", &mut o.q_a),
+        ("outputs.q_d", &mut o.q_d),
+        ("outputs.tau", &mut o.tau),
+        ("outputs.tau_g", &mut o.tau_g),
+        ("outputs.u", &mut o.u),
+    ] {
+        f.f64s(name, v)?;
+    }
+    f.f64s("outputs.omega_a", &mut o.omega_a)?;
+    f.f64s("outputs.omega_c", &mut o.omega_c)?;
+    f.f64("outputs.min_omega_a", &mut o.min_omega_a)?;
+    f.f64("outputs.min_omega_c", &mut o.min_omega_c)?;
+    f.u8("outputs.min_pair_a", &mut o.min_pair_a)?;
+    f.u8("outputs.min_pair_c", &mut o.min_pair_c)?;
+    f.bool("outputs.ext_pin", &mut o.ext_pin)?;
+    f.i32s("outputs.d_iota", &mut o.d_iota)?;
+    let a = &mut o.avoidance;
+    enum_field(f, "outputs.avoidance.branch", &mut a.branch, &BRANCHES)?;
+    let mut has_pair = a.pair.is_some();
+    let mut pair = a.pair.map_or([0; 2], |p| p.map(|i| i as u64));
+    f.bool("outputs.avoidance.pair", &mut has_pair)?;
+    f.u64s("outputs.avoidance.pair", &mut pair)?;
+    a.pair = has_pair.then_some(pair.map(|i| i as usize));
+    for column in a.columns.iter_mut() {
+        f.i32s("outputs.avoidance.columns", column)?;
+    }
+    for c in a.candidates.iter_mut() {
+        candidate_field(f, c)?;
+    }
+    let slots = a.candidates.len();
+    f.index(
+        "outputs.avoidance.n_candidates",
+        &mut a.n_candidates,
+        slots + 1,
+    )?;
+    option_index(f, "outputs.avoidance.chosen", &mut a.chosen, slots)?;
+    let st = &mut o.status;
+    for (name, b) in [
+        ("outputs.status.x_a_invalid", &mut st.x_a_invalid),
+        ("outputs.status.x_c_invalid", &mut st.x_c_invalid),
+        (
+            "outputs.status.q_a_outside_limits",
+            &mut st.q_a_outside_limits,
+        ),
+        ("outputs.status.gravity_fallback", &mut st.gravity_fallback),
+        ("outputs.status.u_saturated", &mut st.u_saturated),
+        ("outputs.status.wrench_saturated", &mut st.wrench_saturated),
+        ("outputs.status.tared", &mut st.tared),
+    ] {
+        f.bool(name, b)?;
+    }
+    f.u64("outputs.cycle", &mut o.cycle)
 }

@@ -9,10 +9,13 @@ pub mod reference;
 pub use knee_robot_table as table;
 
 use crate::table as t;
-use fmu_export::{Model, Values};
+use fmu_export::{Model, StateError, StateFields, Values};
 use model_description::FmuDescription;
 use plant::robot::{Limits, RParam, Robot};
-use plant::{Drive, Drives, KneeRobot, KneeRobotParams, PlantError, SensorParams};
+use plant::{
+    Drive, Drives, KneeRobot, KneeRobotMemory, KneeRobotParams, Load, PlantError, SensorParams,
+    State,
+};
 
 /// Plant parameters from the value store.
 pub fn params_from(values: &Values) -> KneeRobotParams {
@@ -122,11 +125,7 @@ impl Model for KneeRobotFmu {
     }
 
     fn initialize(values: &mut Values, _start_time: f64) -> Result<Self, PlantError> {
-        let plant = KneeRobot::new(params_from(values))?;
-        let mut fmu = KneeRobotFmu {
-            plant,
-            energy_outputs: values.boolean(t::ENERGY_OUTPUTS),
-        };
+        let mut fmu = KneeRobotFmu::new(values)?;
         fmu.read_inputs(values)?;
         fmu.plant.refresh_outputs()?;
         write_outputs(values, &fmu.plant, fmu.energy_outputs)?;
@@ -141,6 +140,132 @@ impl Model for KneeRobotFmu {
 
     fn snapshot(&self) -> Option<Self> {
         Some(self.clone())
+    }
+
+    fn rebuild(values: &Values, _start_time: f64) -> Option<Result<Self, PlantError>> {
+        Some(KneeRobotFmu::new(values))
+    }
+
+    fn state_fields(&mut self, f: &mut StateFields) -> Result<(), StateError> {
+        let mut m = self.plant.memory();
+        memory_fields(f, &mut m)?;
+        if f.is_reading() {
+            self.plant
+                .restore_memory(&m)
+                .map_err(|e| StateError::Rebuild {
+                    message: e.to_string(),
+                })?;
+        }
+        Ok(())
+    }
+}
+
+fn mechanical_fields(f: &mut StateFields, prefix: Names, s: &mut State) -> Result<(), StateError> {
+    f.f64s(prefix.x, s.x.as_mut_slice())?;
+    f.f64s(prefix.xd, s.xd.as_mut_slice())?;
+    f.f64(prefix.dissipated, &mut s.dissipated)?;
+    f.f64(prefix.work_in, &mut s.work_in)
+}
+
+fn load_fields(f: &mut StateFields, prefix: Names, l: &mut Load) -> Result<(), StateError> {
+    f.f64s(prefix.tau, l.tau.as_mut_slice())?;
+    f.f64s(prefix.q_ext, l.q_ext.as_mut_slice())
+}
+
+/// Field names of a state and a load, for the plant's and its rest point's.
+#[derive(Clone, Copy)]
+struct Names {
+    x: &'static str,
+    xd: &'static str,
+    dissipated: &'static str,
+    work_in: &'static str,
+    tau: &'static str,
+    q_ext: &'static str,
+}
+
+const PLANT: Names = Names {
+    x: "plant.state.x",
+    xd: "plant.state.xd",
+    dissipated: "plant.state.dissipated",
+    work_in: "plant.state.work_in",
+    tau: "plant.load.tau",
+    q_ext: "plant.load.q_ext",
+};
+
+const REST: Names = Names {
+    x: "plant.rest.state.x",
+    xd: "plant.rest.state.xd",
+    dissipated: "plant.rest.state.dissipated",
+    work_in: "plant.rest.state.work_in",
+    tau: "plant.rest.load.tau",
+    q_ext: "plant.rest.load.q_ext",
+};
+
+fn rng_fields(
+    f: &mut StateFields,
+    (words, spare): (&'static str, &'static str),
+    rng: &mut ([u64; 4], Option<f64>),
+) -> Result<(), StateError> {
+    f.u64s(words, &mut rng.0)?;
+    f.option_f64(spare, &mut rng.1)
+}
+
+/// The plant's memory, every field in a fixed order (see `StateFields`).
+fn memory_fields(f: &mut StateFields, m: &mut KneeRobotMemory) -> Result<(), StateError> {
+    let mut has_rest = m.rest.is_some();
+    let (mut rest_state, mut rest_load, mut rest_h) = m.rest.unwrap_or((m.state, Load::ZERO, 0.0));
+    f.bool("plant.rest", &mut has_rest)?;
+    mechanical_fields(f, REST, &mut rest_state)?;
+    load_fields(f, REST, &mut rest_load)?;
+    f.f64("plant.rest.h", &mut rest_h)?;
+    m.rest = has_rest.then_some((rest_state, rest_load, rest_h));
+    f.u64s("plant.steps", &mut m.steps)?;
+    f.bool("plant.kinematics_valid", &mut m.kinematics_valid)?;
+    mechanical_fields(f, PLANT, &mut m.state)?;
+    f.bools("plant.held", &mut m.held)?;
+    f.f64("plant.time", &mut m.time)?;
+    load_fields(f, PLANT, &mut m.load)?;
+
+    let mc = &mut m.mocap;
+    rng_fields(f, ("mocap.rng", "mocap.rng.spare"), &mut mc.rng)?;
+    f.u64("mocap.next_frame", &mut mc.next_frame)?;
+    for (time, pose) in mc.queue.iter_mut() {
+        f.f64("mocap.queue.time", time)?;
+        f.f64s("mocap.queue.pose", pose.as_mut_slice())?;
+    }
+    let slots = mc.queue.len();
+    f.index("mocap.head", &mut mc.head, slots)?;
+    f.index("mocap.len", &mut mc.len, slots + 1)?;
+    f.f64s("mocap.output", mc.output.as_mut_slice())?;
+    f.f64("mocap.output_time", &mut mc.output_time)?;
+
+    let mut bias = m.ft.bias.map(|b| [b[0], b[1], b[2], b[3]]);
+    f.option_f64s("ft.bias", &mut bias)?;
+    m.ft.bias = bias.map(plant::robot::Vector4::from);
+    rng_fields(f, ("ft.rng", "ft.rng.spare"), &mut m.ft.rng)?;
+
+    let o = &mut m.outputs;
+    for (name, v) in [
+        ("outputs.x", o.x.as_mut_slice()),
+        ("outputs.xd", o.xd.as_mut_slice()),
+        ("outputs.q", o.q.as_mut_slice()),
+        ("outputs.q_c", o.q_c.as_mut_slice()),
+        ("outputs.x_c", o.x_c.as_mut_slice()),
+        ("outputs.f_c", o.f_c.as_mut_slice()),
+    ] {
+        f.f64s(name, v)?;
+    }
+    f.f64("outputs.min_omega", &mut o.min_omega)?;
+    f.f64("outputs.det_j", &mut o.det_j)
+}
+
+impl KneeRobotFmu {
+    /// At rest at the start pose, before any input is read.
+    fn new(values: &Values) -> Result<KneeRobotFmu, PlantError> {
+        Ok(KneeRobotFmu {
+            plant: KneeRobot::new(params_from(values))?,
+            energy_outputs: values.boolean(t::ENERGY_OUTPUTS),
+        })
     }
 }
 

@@ -11,7 +11,7 @@ pub mod reference;
 pub use patient_leg_table as table;
 
 use crate::table as t;
-use fmu_export::{Model, Values};
+use fmu_export::{Model, StateError, StateFields, Values};
 use model_description::FmuDescription;
 use plant::robot::{Pose, Vector4};
 use plant::{Effort, LegParams, PatientLeg, PlantError, Push};
@@ -65,6 +65,13 @@ pub struct PatientLegFmu {
 }
 
 impl PatientLegFmu {
+    fn new(values: &Values, start_time: f64) -> Result<Self, PlantError> {
+        Ok(PatientLegFmu {
+            leg: PatientLeg::new(params_from(values)?)?,
+            start_time,
+        })
+    }
+
     fn write_outputs(&self, values: &mut Values, time: f64) -> Result<(), PlantError> {
         const NAMES: [&str; 8] = [
             "x",
@@ -102,10 +109,7 @@ impl Model for PatientLegFmu {
     }
 
     fn initialize(values: &mut Values, start_time: f64) -> Result<Self, PlantError> {
-        let fmu = PatientLegFmu {
-            leg: PatientLeg::new(params_from(values)?)?,
-            start_time,
-        };
+        let fmu = PatientLegFmu::new(values, start_time)?;
         fmu.write_outputs(values, start_time)?;
         Ok(fmu)
     }
@@ -116,6 +120,16 @@ impl Model for PatientLegFmu {
 
     fn snapshot(&self) -> Option<Self> {
         Some(self.clone())
+    }
+
+    fn rebuild(values: &Values, start_time: f64) -> Option<Result<Self, PlantError>> {
+        Some(PatientLegFmu::new(values, start_time))
+    }
+
+    /// The leg is a function of time, pose and velocity: its parameters
+    /// (rebuilt from the value store) and the start time are all it has.
+    fn state_fields(&mut self, f: &mut StateFields) -> Result<(), StateError> {
+        f.f64("start_time", &mut self.start_time)
     }
 }
 

@@ -260,7 +260,7 @@ pub fn description() -> FmuDescription {
             capabilities: Capabilities {
                 can_handle_variable_communication_step_size: true,
                 can_get_and_set_fmu_state: true,
-                can_serialize_fmu_state: false,
+                can_serialize_fmu_state: true,
             },
         },
         variables: variables(),
