@@ -445,8 +445,9 @@ pub(crate) unsafe fn serialize<M: Model>(
     }
 }
 
-/// DeSerializeFMUstate: a new FMU state from the bytes, after every check
-/// of the format; the instance itself is not touched (SetFMUstate applies it).
+/// DeSerializeFMUstate: an FMU state from the bytes, after every check of
+/// the format; the instance itself is not touched (SetFMUstate applies it).
+/// A refused buffer leaves `*state` as it was.
 ///
 /// # Safety
 /// `bytes` points to `n` readable bytes (FMI contract); `state` is null or
@@ -466,9 +467,19 @@ pub(crate) unsafe fn deserialize<M: Model>(
             non_null_state(function, state)?;
             let input = slice(function, "serializedState", bytes, n)?;
             let snap = state_format::read::<M>(inst.table, input).map_err(state_error(function))?;
-            let p = Box::into_raw(Box::new(snap));
-            registry::insert(p as usize, TypeId::of::<M>(), Kind::State);
-            *state = p as *mut c_void;
+            // A live state passed in is overwritten, as GetFMUstate does
+            // (FMPy, and the Reference FMUs, reuse one); anything else gets
+            // a new one.
+            let existing = *state;
+            if !existing.is_null()
+                && registry::contains(existing as usize, TypeId::of::<M>(), Kind::State)
+            {
+                *(existing as *mut Snapshot<M>) = snap;
+            } else {
+                let p = Box::into_raw(Box::new(snap));
+                registry::insert(p as usize, TypeId::of::<M>(), Kind::State);
+                *state = p as *mut c_void;
+            }
             Ok(Status::Ok)
         })
     }

@@ -439,3 +439,60 @@ fn a_short_buffer_and_a_stale_state_are_errors() {
     }
     assert!(a.cap.contains("not a state of this FMU"));
 }
+
+#[test]
+fn a_live_state_passed_to_deserialize_is_overwritten() {
+    let a = Lag::new(false);
+    a.init();
+    let early = a.get_state();
+    for k in 0..30 {
+        a.step(k);
+    }
+    let late = a.get_state();
+    let bytes = a.serialize(late);
+    let mut s = early;
+    // SAFETY: in-process calls of this test binary's FMI functions; `bytes` is a live slice.
+    let st = unsafe { fmi2DeSerializeFMUstate(a.c, bytes.as_ptr().cast(), bytes.len(), &mut s) };
+    assert_eq!(st, OK);
+    assert_eq!(s, early, "the state passed in is reused");
+    assert_eq!(a.serialize(s), bytes);
+    // A refused buffer leaves the handle alone.
+    // SAFETY: as above.
+    let st = unsafe { fmi2DeSerializeFMUstate(a.c, bytes.as_ptr().cast(), 10, &mut s) };
+    assert_eq!(st, ERROR);
+    assert_eq!(s, early);
+    a.free_state(s);
+    a.free_state(late);
+}
+
+#[test]
+fn random_damage_is_always_refused_and_never_panics() {
+    let a = Lag::new(true);
+    a.init();
+    for k in 0..40 {
+        a.step(k);
+    }
+    let s = a.get_state();
+    let bytes = a.serialize(s);
+    let expected = a.step(40);
+    assert_eq!(a.set_state(s), OK);
+    a.free_state(s);
+    let mut rng = common::Rng::new(14);
+    for round in 0..3000 {
+        let mut b = bytes.clone();
+        match rng.below(3) {
+            0 => b.truncate(rng.below(bytes.len() as u64) as usize),
+            1 => {
+                for _ in 0..=rng.below(4) {
+                    let i = rng.below(b.len() as u64) as usize;
+                    b[i] ^= 1 << rng.below(8);
+                }
+            }
+            _ => b = (0..rng.below(400)).map(|_| rng.below(256) as u8).collect(),
+        }
+        let e = a.deserialize(&b).expect_err("a damaged state");
+        assert!(!e.contains("panic"), "round {round}: {e}");
+    }
+    // Still the instance it was.
+    assert_eq!(a.step(40), expected);
+}
