@@ -6,7 +6,8 @@
 //! owns the call-sequence state machine, the value-reference dispatch from
 //! the model's table, the checks of every argument, logging through the
 //! importer's callback, `catch_unwind` at every entry point, and FMU state
-//! get/set. See README.md.
+//! get/set and its serialization (a versioned, checked byte format). See
+//! README.md.
 
 #[doc(hidden)]
 pub mod access;
