@@ -138,7 +138,7 @@ pub trait ComponentModel: fmt::Debug {
         &self,
         instance_name: &str,
         options: &InstanceOptions,
-    ) -> Result<Box<dyn Component>, ComponentError>;
+    ) -> Result<AnyComponent, ComponentError>;
     /// The loaded FMU, when it is one (for its binary and archive details).
     fn fmu(&self) -> Option<&Fmu> {
         None
@@ -159,8 +159,12 @@ impl ComponentModel for Fmu {
         &self,
         instance_name: &str,
         options: &InstanceOptions,
-    ) -> Result<Box<dyn Component>, ComponentError> {
-        Ok(Box::new(Fmu::instantiate(self, instance_name, options)?))
+    ) -> Result<AnyComponent, ComponentError> {
+        Ok(AnyComponent::Fmu(Fmu::instantiate(
+            self,
+            instance_name,
+            options,
+        )?))
     }
     fn fmu(&self) -> Option<&Fmu> {
         Some(self)
@@ -184,27 +188,34 @@ impl Component for Instance {
     fn exit_initialization_mode(&mut self) -> Result<(), ComponentError> {
         Ok(Instance::exit_initialization_mode(self)?)
     }
+    #[inline]
     fn do_step(&mut self, t: f64, h: f64) -> Result<DoStepOutcome, ComponentError> {
         Ok(Instance::do_step(self, t, h)?)
     }
     fn terminate(&mut self) -> Result<(), ComponentError> {
         Ok(Instance::terminate(self)?)
     }
+    #[inline]
     fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> Result<(), ComponentError> {
         Ok(Instance::get_real(self, vrs, out)?)
     }
+    #[inline]
     fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Result<(), ComponentError> {
         Ok(Instance::set_real(self, vrs, values)?)
     }
+    #[inline]
     fn get_integer(&mut self, vrs: &[u32], out: &mut [i32]) -> Result<(), ComponentError> {
         Ok(Instance::get_integer(self, vrs, out)?)
     }
+    #[inline]
     fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> Result<(), ComponentError> {
         Ok(Instance::set_integer(self, vrs, values)?)
     }
+    #[inline]
     fn get_boolean(&mut self, vrs: &[u32], out: &mut [bool]) -> Result<(), ComponentError> {
         Ok(Instance::get_boolean(self, vrs, out)?)
     }
+    #[inline]
     fn set_boolean(&mut self, vrs: &[u32], values: &[bool]) -> Result<(), ComponentError> {
         Ok(Instance::set_boolean(self, vrs, values)?)
     }
@@ -228,6 +239,99 @@ impl Component for Instance {
     }
     fn set_value(&mut self, var: &Variable, value: &Value) -> Result<(), ComponentError> {
         Ok(Instance::set_value(self, var, value)?)
+    }
+}
+
+/// An instance of either kind, as the master holds it. A loaded FMU is
+/// called directly: the match below is inlined into the master's loops, so
+/// the FMU's C functions are one indirect call away (through its function
+/// table), as with a plain loop over `fmi_import`. An in-process model goes
+/// through one virtual call to its generic instance; its calls run a whole
+/// Rust model step, beside which that call does not count.
+pub enum AnyComponent {
+    Fmu(Instance),
+    InProcess(Box<dyn Component>),
+}
+
+macro_rules! delegate {
+    ($self:ident, $c:ident => $call:expr) => {
+        match $self {
+            AnyComponent::Fmu($c) => $call,
+            AnyComponent::InProcess(b) => {
+                let $c = &mut **b;
+                $call
+            }
+        }
+    };
+}
+
+impl Component for AnyComponent {
+    #[inline]
+    fn name(&self) -> &str {
+        match self {
+            AnyComponent::Fmu(c) => Component::name(c),
+            AnyComponent::InProcess(c) => c.name(),
+        }
+    }
+    #[inline]
+    fn enter_initialization_mode(
+        &mut self,
+        tolerance: Option<f64>,
+        start_time: f64,
+        stop_time: Option<f64>,
+    ) -> Result<(), ComponentError> {
+        delegate!(self, c => Component::enter_initialization_mode(c, tolerance, start_time, stop_time))
+    }
+    #[inline]
+    fn exit_initialization_mode(&mut self) -> Result<(), ComponentError> {
+        delegate!(self, c => Component::exit_initialization_mode(c))
+    }
+    #[inline]
+    fn do_step(&mut self, t: f64, h: f64) -> Result<DoStepOutcome, ComponentError> {
+        delegate!(self, c => Component::do_step(c, t, h))
+    }
+    #[inline]
+    fn terminate(&mut self) -> Result<(), ComponentError> {
+        delegate!(self, c => Component::terminate(c))
+    }
+    #[inline]
+    fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> Result<(), ComponentError> {
+        delegate!(self, c => Component::get_real(c, vrs, out))
+    }
+    #[inline]
+    fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Result<(), ComponentError> {
+        delegate!(self, c => Component::set_real(c, vrs, values))
+    }
+    #[inline]
+    fn get_integer(&mut self, vrs: &[u32], out: &mut [i32]) -> Result<(), ComponentError> {
+        delegate!(self, c => Component::get_integer(c, vrs, out))
+    }
+    #[inline]
+    fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> Result<(), ComponentError> {
+        delegate!(self, c => Component::set_integer(c, vrs, values))
+    }
+    #[inline]
+    fn get_boolean(&mut self, vrs: &[u32], out: &mut [bool]) -> Result<(), ComponentError> {
+        delegate!(self, c => Component::get_boolean(c, vrs, out))
+    }
+    #[inline]
+    fn set_boolean(&mut self, vrs: &[u32], values: &[bool]) -> Result<(), ComponentError> {
+        delegate!(self, c => Component::set_boolean(c, vrs, values))
+    }
+    fn save_state(&mut self) -> Result<Option<fmi_import::FmuState>, ComponentError> {
+        delegate!(self, c => Component::save_state(c))
+    }
+    fn restore_state(&mut self, state: fmi_import::FmuState) -> Result<(), ComponentError> {
+        delegate!(self, c => Component::restore_state(c, state))
+    }
+    fn free_state(&mut self, state: fmi_import::FmuState) -> Result<(), ComponentError> {
+        delegate!(self, c => Component::free_state(c, state))
+    }
+    fn get_value(&mut self, var: &Variable) -> Result<Value, ComponentError> {
+        delegate!(self, c => Component::get_value(c, var))
+    }
+    fn set_value(&mut self, var: &Variable, value: &Value) -> Result<(), ComponentError> {
+        delegate!(self, c => Component::set_value(c, var, value))
     }
 }
 
@@ -278,17 +382,17 @@ impl<M: Model> ComponentModel for InProcessModel<M> {
         &self,
         instance_name: &str,
         _options: &InstanceOptions,
-    ) -> Result<Box<dyn Component>, ComponentError> {
+    ) -> Result<AnyComponent, ComponentError> {
         let instance =
             InProcess::<M>::new(instance_name).map_err(|e| ComponentError::Description {
                 model: self.description.model_name.clone(),
                 message: e.to_string(),
             })?;
-        Ok(Box::new(InProcessComponent {
+        Ok(AnyComponent::InProcess(Box::new(InProcessComponent {
             name: instance_name.to_string(),
             instance,
             time: 0.0,
-        }))
+        })))
     }
 }
 

@@ -17,7 +17,7 @@ pub mod results;
 pub mod ssp;
 pub mod system;
 
-pub use component::{Component, ComponentError, ComponentModel, InProcessModel};
+pub use component::{AnyComponent, Component, ComponentError, ComponentModel, InProcessModel};
 pub use error::{CosimError, Result};
 pub use master::{simulate, Algorithm, Master, RunFailure, RunOptions, RunStats, RunSummary};
 pub use results::{Cell, CsvSink, Results, RowSink};

@@ -11,7 +11,7 @@ use std::time::{Duration, Instant};
 
 use fmi_import::{FmiVersion, InstanceOptions, StepEnd, Value, VarType};
 
-use crate::component::{Component, ComponentError};
+use crate::component::{AnyComponent, Component, ComponentError};
 
 use crate::error::{CosimError, Result};
 use crate::graph;
@@ -195,6 +195,7 @@ impl Signals {
         Slot { kind, index }
     }
 
+    #[inline]
     fn cell(&self, s: Slot) -> Cell {
         match s.kind {
             Kind::Real => Cell::Real(self.real[s.index]),
@@ -273,7 +274,7 @@ fn step_err(component: &str, time: f64) -> impl Fn(ComponentError) -> CosimError
 
 struct Comp {
     name: String,
-    inst: Box<dyn Component>,
+    inst: AnyComponent,
     /// How many nested halvings a discarded step may be retried with.
     retry_depth: u32,
     /// Discarded steps retried so far.
@@ -348,8 +349,16 @@ impl Comp {
     /// One communication step from `t0` to `t1`, completing early returns and
     /// retrying a discarded step in halves where the component can roll
     /// back. Returns the time at which the FMU asked to terminate, if it did.
+    #[inline]
     fn step(&mut self, t0: f64, t1: f64) -> Result<Option<f64>> {
-        self.step_retrying(t0, t1, self.retry_depth)
+        if self.retry_depth > 0 {
+            return self.step_retrying(t0, t1, self.retry_depth);
+        }
+        match self.step_once(t0, t1)? {
+            Stepped::Done => Ok(None),
+            Stepped::Terminate(at) => Ok(Some(at)),
+            Stepped::Discarded(stopped) => Err(self.refused(stopped, t0, t1)),
+        }
     }
 
     fn step_retrying(&mut self, t0: f64, t1: f64, depth: u32) -> Result<Option<f64>> {
@@ -358,8 +367,9 @@ impl Comp {
         } else {
             None
         };
-        match (self.step_once(t0, t1), saved) {
-            (Err(Discard { .. }), Some(state)) => {
+        let outcome = self.step_once(t0, t1);
+        match (outcome, saved) {
+            (Ok(Stepped::Discarded(_)), Some(state)) => {
                 self.inst.restore_state(state).map_err(self.fmi_err(t0))?;
                 self.retried += 1;
                 let mid = t0 + (t1 - t0) / 2.0;
@@ -372,60 +382,82 @@ impl Comp {
                 if let Some(state) = saved {
                     self.inst.free_state(state).map_err(self.fmi_err(t0))?;
                 }
-                match outcome {
-                    Ok(done) => done,
-                    Err(Discard { stopped }) => Err(CosimError::StepRefused {
-                        component: self.name.clone(),
-                        time: t0,
-                        message: if self.retry_depth == 0 {
-                            format!("discarded the step to t = {t1} (stopped at {stopped}); retrying needs --retry-discarded N and an FMU that can get and set its state")
-                        } else {
-                            format!("discarded the step to t = {t1} (stopped at {stopped}) after {} halvings of the communication step, or it cannot roll back (canGetAndSetFMUstate)", self.retry_depth)
-                        },
-                    }),
+                match outcome? {
+                    Stepped::Done => Ok(None),
+                    Stepped::Terminate(at) => Ok(Some(at)),
+                    Stepped::Discarded(stopped) => Err(self.refused(stopped, t0, t1)),
                 }
             }
         }
     }
 
-    /// One attempt at the step from `t0` to `t1`.
-    fn step_once(&mut self, t0: f64, t1: f64) -> std::result::Result<Result<Option<f64>>, Discard> {
+    /// The error for a step discarded and not (or no longer) retried.
+    #[cold]
+    fn refused(&self, stopped: f64, t0: f64, t1: f64) -> CosimError {
+        CosimError::StepRefused {
+            component: self.name.clone(),
+            time: t0,
+            message: if self.retry_depth == 0 {
+                format!("discarded the step to t = {t1} (stopped at {stopped}); retrying needs --retry-discarded N and an FMU that can get and set its state")
+            } else {
+                format!("discarded the step to t = {t1} (stopped at {stopped}) after {} halvings of the communication step, or it cannot roll back (canGetAndSetFMUstate)", self.retry_depth)
+            },
+        }
+    }
+
+    /// One attempt at the step from `t0` to `t1`. The completed step is
+    /// the path every step takes; the rest is out of line.
+    #[inline]
+    fn step_once(&mut self, t0: f64, t1: f64) -> Result<Stepped> {
+        match self.inst.do_step(t0, t1 - t0) {
+            Ok(out) if out.end == StepEnd::Completed => Ok(Stepped::Done),
+            Ok(out) => self.step_rest(out, t0, t1),
+            Err(e) => Err(self.fmi_err(t0)(e)),
+        }
+    }
+
+    /// A step that did not simply complete: an early return completed by
+    /// further doSteps, a request to terminate, a discard.
+    #[cold]
+    fn step_rest(
+        &mut self,
+        mut out: fmi_import::DoStepOutcome,
+        t0: f64,
+        t1: f64,
+    ) -> Result<Stepped> {
         let mut t = t0;
         loop {
-            let out = match self.inst.do_step(t, t1 - t).map_err(self.fmi_err(t)) {
-                Ok(o) => o,
-                Err(e) => return Ok(Err(e)),
-            };
             match out.end {
-                StepEnd::Completed => return Ok(Ok(None)),
-                StepEnd::Terminate => return Ok(Ok(Some(out.last_successful_time))),
+                StepEnd::Completed => return Ok(Stepped::Done),
+                StepEnd::Terminate => return Ok(Stepped::Terminate(out.last_successful_time)),
+                StepEnd::Discarded => return Ok(Stepped::Discarded(out.last_successful_time)),
                 StepEnd::EarlyReturn => {
                     let reached = out.last_successful_time;
                     if reached <= t || reached > t1 || reached.is_nan() {
-                        return Ok(Err(CosimError::StepRefused {
+                        return Err(CosimError::StepRefused {
                             component: self.name.clone(),
                             time: t,
                             message: format!("returned early at t = {reached} which is not inside the step ({t}, {t1}]"),
-                        }));
+                        });
                     }
                     if reached >= t1 - 1e-12 * t1.abs().max(1.0) {
-                        return Ok(Ok(None));
+                        return Ok(Stepped::Done);
                     }
                     t = reached;
                 }
-                StepEnd::Discarded => {
-                    return Err(Discard {
-                        stopped: out.last_successful_time,
-                    })
-                }
             }
+            out = self.inst.do_step(t, t1 - t).map_err(self.fmi_err(t))?;
         }
     }
 }
 
-/// A step the FMU discarded, and the time it says it reached.
-struct Discard {
-    stopped: f64,
+/// How one attempt at a step ended.
+enum Stepped {
+    Done,
+    /// The FMU asked to terminate at this time.
+    Terminate(f64),
+    /// The FMU discarded the step, having reached this time.
+    Discarded(f64),
 }
 
 /// How a stepping loop ended: steps taken, time reached, who asked to terminate.
@@ -453,6 +485,19 @@ pub struct Master {
     names: Vec<Vec<String>>,
     /// Outputs left out of the default recording (arrays, strings, ...).
     unrecorded: Vec<String>,
+    /// The signal slot of each published variable, by (component, variable).
+    slot_of: Vec<Vec<Option<Slot>>>,
+    /// Base ticks taken.
+    tick: u64,
+    /// The current communication point.
+    now: f64,
+    /// Initialization mode entered (from then on the components are terminated at the end).
+    entered: bool,
+    /// Initialization done: the master may step.
+    initialized: bool,
+    /// The components were terminated.
+    terminated: bool,
+    terminated_by: Option<(String, f64)>,
 }
 
 impl Master {
@@ -708,6 +753,7 @@ impl Master {
             Algorithm::Jacobi => (0..sys.components.len()).collect(),
         };
         let init_order = graph::component_order(sys);
+        let opts_start = opts.start_time;
         Ok(Master {
             comps,
             sig,
@@ -721,10 +767,19 @@ impl Master {
             base_ticks,
             names,
             unrecorded,
+            slot_of,
+            tick: 0,
+            now: opts_start,
+            entered: false,
+            initialized: false,
+            terminated: false,
+            terminated_by: None,
         })
     }
 
-    fn time(&self, k: u64) -> f64 {
+    /// The time of base tick `k`: exact multiples of the step, the last
+    /// one the stop time.
+    fn point(&self, k: u64) -> f64 {
         if k >= self.base_ticks {
             self.opts.stop_time
         } else {
@@ -732,7 +787,8 @@ impl Master {
         }
     }
 
-    fn record_row(&mut self, sink: &mut dyn RowSink, t: f64) -> Result<()> {
+    #[inline]
+    fn record_row<S: RowSink + ?Sized>(&mut self, sink: &mut S, t: f64) -> Result<()> {
         for (cell, s) in self.row.iter_mut().zip(&self.record) {
             *cell = self.sig.cell(*s);
         }
@@ -778,6 +834,10 @@ impl Master {
     /// the tolerance (relative), then initialization mode is left.
     /// Returns the number of exchange passes.
     pub fn initialize(&mut self) -> Result<usize> {
+        if self.entered {
+            return Err(CosimError::Usage("the master is initialized once".into()));
+        }
+        self.entered = true;
         let t0 = self.opts.start_time;
         let stop = Some(self.opts.stop_time);
         for c in &mut self.comps {
@@ -847,6 +907,8 @@ impl Master {
         for c in &mut self.comps {
             c.publish(&mut self.sig, t0)?;
         }
+        self.initialized = true;
+        self.now = t0;
         Ok(passes)
     }
 
@@ -905,16 +967,16 @@ impl Master {
     /// Initializes and runs to the stop time, handing each recorded row to
     /// `sink` as it is computed (memory does not grow with the run). On an
     /// error the rows before it are in the sink, and `finish` was called.
-    pub fn run_into(
+    /// The sink is a type parameter, so a concrete sink's row is written
+    /// without a virtual call (`&mut dyn RowSink` works too).
+    pub fn run_into<S: RowSink + ?Sized>(
         mut self,
-        sink: &mut dyn RowSink,
+        sink: &mut S,
         progress: &mut dyn FnMut(f64),
     ) -> Result<RunStats> {
         let started = Instant::now();
         let outcome = self.run_steps(sink, progress);
-        for c in &mut self.comps {
-            let _ = c.inst.terminate();
-        }
+        self.terminate();
         let finished = sink.finish().map_err(|source| CosimError::Write {
             time: outcome.as_ref().map_or(f64::NAN, |o| o.1 .1),
             source,
@@ -927,18 +989,24 @@ impl Master {
             init_iterations,
             end_time,
             terminated_by,
-            retried: self
-                .comps
-                .iter()
-                .filter(|c| c.retried > 0)
-                .map(|c| (c.name.clone(), c.retried))
-                .collect(),
+            retried: self.retried(),
         })
     }
 
-    fn run_steps(
+    /// Components whose discarded steps were retried, and how many times.
+    pub fn retried(&self) -> Vec<(String, u64)> {
+        self.comps
+            .iter()
+            .filter(|c| c.retried > 0)
+            .map(|c| (c.name.clone(), c.retried))
+            .collect()
+    }
+
+    /// The run loop over [`Master::step`]: a row at the start and at every
+    /// recorded communication point.
+    fn run_steps<S: RowSink + ?Sized>(
         &mut self,
-        sink: &mut dyn RowSink,
+        sink: &mut S,
         progress: &mut dyn FnMut(f64),
     ) -> Result<(usize, RunEnd)> {
         sink.begin(&self.columns)
@@ -947,13 +1015,26 @@ impl Master {
                 source,
             })?;
         let init_iterations = self.initialize()?;
-        let t0 = self.opts.start_time;
-        self.record_row(sink, t0)?;
-        let end = match self.opts.algorithm {
-            Algorithm::Jacobi => self.run_jacobi(sink, progress)?,
-            Algorithm::GaussSeidel => self.run_gauss_seidel(sink, progress)?,
-        };
-        Ok((init_iterations, end))
+        self.record_row(sink, self.opts.start_time)?;
+        let n = self.base_ticks;
+        while self.tick < n {
+            let k = self.tick;
+            let t1 = self.step()?;
+            if self.terminated_by.is_some() {
+                self.record_row(sink, t1)?;
+                let by = self.terminated_by.clone();
+                return Ok((init_iterations, (self.tick, t1, by)));
+            }
+            if self.should_record(self.tick) {
+                self.record_row(sink, t1)?;
+            }
+            if k % 256 == 0 {
+                progress(k as f64 / n as f64);
+                self.check_cancel(t1)?;
+            }
+        }
+        progress(1.0);
+        Ok((init_iterations, (n, self.opts.stop_time, None)))
     }
 
     // `is_multiple_of` needs Rust 1.87; the workspace's MSRV is 1.80.
@@ -962,10 +1043,132 @@ impl Master {
         k == self.base_ticks || (self.opts.record_every > 0 && k % self.opts.record_every == 0)
     }
 
+    /// The current communication point: the start time after
+    /// [`Master::initialize`], then the time each [`Master::step`] reached.
+    pub fn time(&self) -> f64 {
+        self.now
+    }
+
+    /// Base communication steps taken so far.
+    pub fn steps_taken(&self) -> u64 {
+        self.tick
+    }
+
+    /// The base communication step.
+    pub fn step_size(&self) -> f64 {
+        self.opts.step
+    }
+
+    /// Whether the run is over: the stop time reached, or a component
+    /// asked to terminate ([`Master::terminated_by`]).
+    pub fn finished(&self) -> bool {
+        self.tick >= self.base_ticks || self.terminated_by.is_some()
+    }
+
+    /// The component that asked to end the simulation, and when.
+    pub fn terminated_by(&self) -> Option<(&str, f64)> {
+        self.terminated_by.as_ref().map(|(c, t)| (c.as_str(), *t))
+    }
+
+    /// One base communication step, from the current point to the next:
+    /// every component whose own step starts here steps (Jacobi: all from
+    /// the outputs of this point; Gauss-Seidel: in connection order, each
+    /// from the newest outputs), and the outputs due at the next point are
+    /// published, so [`Master::value`] and the components' getters read
+    /// them. Returns the time reached. Inputs a connection does not feed
+    /// may be set through [`Master::component_mut`] before the call.
+    pub fn step(&mut self) -> Result<f64> {
+        if !self.initialized {
+            return Err(CosimError::Usage(
+                "the master steps only after initialize()".into(),
+            ));
+        }
+        if self.finished() {
+            return Err(CosimError::Usage(format!(
+                "the run has ended at t = {} s; no further step",
+                self.now
+            )));
+        }
+        let k = self.tick;
+        let t = self.point(k);
+        if self.opts.input.is_some() {
+            self.apply_csv(t, Some(k))?;
+        }
+        let mut terminated = None;
+        let t1 = self.point(k + 1);
+        match self.opts.algorithm {
+            Algorithm::Jacobi => {
+                for ci in 0..self.comps.len() {
+                    self.step_if_due(ci, k, &mut terminated)?;
+                }
+                for c in &mut self.comps {
+                    // After a request to terminate, every output is read at the end.
+                    if c.next_tick == k + 1 || terminated.is_some() {
+                        c.publish(&mut self.sig, t1)?;
+                    }
+                }
+            }
+            Algorithm::GaussSeidel => {
+                for oi in 0..self.order.len() {
+                    let ci = self.order[oi];
+                    if let Some(t1) = self.step_if_due(ci, k, &mut terminated)? {
+                        self.comps[ci].publish(&mut self.sig, t1)?;
+                    }
+                }
+            }
+        }
+        self.tick = k + 1;
+        self.now = match &terminated {
+            Some((_, at)) => at.min(t1),
+            None => t1,
+        };
+        self.terminated_by = terminated;
+        Ok(self.now)
+    }
+
+    /// Steps until the communication point at `t` (to within a
+    /// millionth of the base step) or the end of the run; returns the time
+    /// reached. A `t` between two points stops at the one before it.
+    pub fn step_until(&mut self, t: f64) -> Result<f64> {
+        let slack = 1e-6 * self.opts.step;
+        while !self.finished() && self.point(self.tick + 1) <= t + slack {
+            self.step()?;
+        }
+        Ok(self.now)
+    }
+
+    /// Ends every component's run (fmi2Terminate / fmi3Terminate), once;
+    /// errors are ignored, as the run's outcome is what counts. The
+    /// instances are freed when the master is dropped.
+    pub fn terminate(&mut self) {
+        if !self.entered || std::mem::replace(&mut self.terminated, true) {
+            return;
+        }
+        for c in &mut self.comps {
+            let _ = c.inst.terminate();
+        }
+    }
+
+    /// The published value of `variable` (an index into the component's
+    /// variables) of component `component` at the current point: every
+    /// connected output and every recorded variable is published; `None`
+    /// for others.
+    pub fn value(&self, component: usize, variable: usize) -> Option<Cell> {
+        let s = (*self.slot_of.get(component)?.get(variable)?)?;
+        Some(self.sig.cell(s))
+    }
+
+    /// The instance of component `component`, for inputs no connection
+    /// feeds and outputs nothing publishes (same indices as the system's).
+    pub fn component_mut(&mut self, component: usize) -> &mut AnyComponent {
+        &mut self.comps[component].inst
+    }
+
     /// Steps component `ci` over its own step if base tick `k` starts one:
     /// inputs applied from the current signals, the step taken, its next
     /// tick set. Returns the time its step reached; the first component to
     /// ask to terminate is kept in `terminated`.
+    #[inline]
     fn step_if_due(
         &mut self,
         ci: usize,
@@ -976,10 +1179,10 @@ impl Master {
             return Ok(None);
         }
         let (t, next) = (
-            self.time(k),
+            self.point(k),
             (k + self.comps[ci].ratio).min(self.base_ticks),
         );
-        let t1 = self.time(next);
+        let t1 = self.point(next);
         let c = &mut self.comps[ci];
         c.apply_inputs(&self.sig, t)?;
         if let Some(at) = c.step(t, t1)? {
@@ -988,90 +1191,11 @@ impl Master {
         c.next_tick = next;
         Ok(Some(t1))
     }
+}
 
-    fn run_jacobi(
-        &mut self,
-        sink: &mut dyn RowSink,
-        progress: &mut dyn FnMut(f64),
-    ) -> Result<RunEnd> {
-        let n = self.base_ticks;
-        for k in 0..n {
-            let t = self.time(k);
-            if k > 0 {
-                for c in &mut self.comps {
-                    if c.next_tick == k {
-                        c.publish(&mut self.sig, t)?;
-                    }
-                }
-                if self.should_record(k) {
-                    self.record_row(sink, t)?;
-                }
-            }
-            self.apply_csv(t, Some(k))?;
-            let mut terminated = None;
-            for ci in 0..self.comps.len() {
-                self.step_if_due(ci, k, &mut terminated)?;
-            }
-            if let Some((who, at)) = terminated {
-                let t1 = self.time(k + 1);
-                for c in &mut self.comps {
-                    c.publish(&mut self.sig, t1)?;
-                }
-                self.record_row(sink, at.min(t1))?;
-                return Ok((k + 1, at.min(t1), Some((who, at))));
-            }
-            if k % 256 == 0 {
-                progress(k as f64 / n as f64);
-                self.check_cancel(self.time(k + 1))?;
-            }
-        }
-        let stop = self.opts.stop_time;
-        for c in &mut self.comps {
-            c.publish(&mut self.sig, stop)?;
-        }
-        self.record_row(sink, stop)?;
-        progress(1.0);
-        Ok((n, stop, None))
-    }
-
-    /// Gauss-Seidel, multi-rate: at each base tick the components due step
-    /// in the connection graph's order, each with the outputs its
-    /// predecessors have just published. A slower component's new outputs
-    /// are held over its whole step by the faster ones after it; this is how
-    /// a sampled controller that reads its sensors and writes its drives in
-    /// the same cycle runs (Jacobi would apply its command one controller
-    /// step late).
-    fn run_gauss_seidel(
-        &mut self,
-        sink: &mut dyn RowSink,
-        progress: &mut dyn FnMut(f64),
-    ) -> Result<RunEnd> {
-        let n = self.base_ticks;
-        for k in 0..n {
-            let t = self.time(k);
-            self.apply_csv(t, Some(k))?;
-            let mut terminated = None;
-            for oi in 0..self.order.len() {
-                let ci = self.order[oi];
-                if let Some(t1) = self.step_if_due(ci, k, &mut terminated)? {
-                    self.comps[ci].publish(&mut self.sig, t1)?;
-                }
-            }
-            let t1 = self.time(k + 1);
-            if let Some((who, at)) = terminated {
-                self.record_row(sink, at.min(t1))?;
-                return Ok((k + 1, at.min(t1), Some((who, at))));
-            }
-            if self.should_record(k + 1) {
-                self.record_row(sink, t1)?;
-            }
-            if k % 256 == 0 {
-                progress(k as f64 / n as f64);
-                self.check_cancel(self.time(k + 1))?;
-            }
-        }
-        progress(1.0);
-        Ok((n, self.opts.stop_time, None))
+impl Drop for Master {
+    fn drop(&mut self) {
+        self.terminate();
     }
 }
 

@@ -451,3 +451,74 @@ fn copy_dir(src: &std::path::Path, dst: &std::path::Path) {
         }
     }
 }
+
+/// The master stepped one communication point at a time gives the rows
+/// `simulate` records, for both algorithms with a multi-rate component;
+/// `step_until` stops on the grid; stepping before initialization or past
+/// the end is refused by name.
+#[test]
+fn a_stepped_master_gives_the_rows_of_a_run() {
+    let sys = decay_system("stepped");
+    let gain = sys.component_index("gain").unwrap();
+    let int = sys.component_index("int").unwrap();
+    let x_vi = sys.resolve("int.x").unwrap().1;
+    let u_vi = sys.resolve("gain.gain_out").unwrap().1;
+    for algorithm in [Algorithm::Jacobi, Algorithm::GaussSeidel] {
+        let (u, x) = held_gain_run(&sys, algorithm);
+        let mut o = RunOptions::for_system(&sys);
+        o.algorithm = algorithm;
+        o.step = 0.01;
+        o.stop_time = 0.1;
+        o.component_steps = vec![(gain, 0.05)];
+        let mut m = cosim::Master::new(&sys, o).unwrap();
+        let e = m.step().unwrap_err().to_string();
+        assert!(e.contains("initialize"), "{e}");
+        m.initialize().unwrap();
+        let read = |m: &cosim::Master| {
+            (
+                m.value(gain, u_vi).unwrap().as_f64(),
+                m.value(int, x_vi).unwrap().as_f64(),
+            )
+        };
+        assert_eq!(read(&m), (u[0], x[0]));
+        for k in 1..=4 {
+            let t = m.step().unwrap();
+            assert!((t - 0.01 * k as f64).abs() < 1e-15);
+            assert_eq!(read(&m), (u[k], x[k]), "{algorithm:?} point {k}");
+        }
+        // Between two points: stops at the one before.
+        let t = m.step_until(0.0765).unwrap();
+        assert!((t - 0.07).abs() < 1e-15 && m.steps_taken() == 7, "{t}");
+        assert_eq!(read(&m), (u[7], x[7]));
+        assert!(!m.finished());
+        let t = m.step_until(1.0).unwrap();
+        assert_eq!((t, m.steps_taken()), (0.1, 10));
+        assert_eq!(read(&m), (u[10], x[10]));
+        assert!(m.finished() && m.terminated_by().is_none());
+        let e = m.step().unwrap_err().to_string();
+        assert!(e.contains("ended at t = 0.1"), "{e}");
+        // Unpublished variables have no value; the component answers itself.
+        let k_vi = sys.resolve("gain.gain").unwrap().1;
+        assert!(m.value(gain, k_vi).is_none());
+        let vr = sys.components[gain].variables()[k_vi].value_reference;
+        let mut k = [0.0];
+        cosim::Component::get_real(m.component_mut(gain), &[vr], &mut k).unwrap();
+        assert_eq!(k[0], -1.0);
+        m.terminate();
+    }
+}
+
+/// A component's request to terminate ends a stepped run at its time.
+#[test]
+fn a_stepped_master_ends_where_a_component_asks() {
+    let mut sys = SystemSpec::open(&common::fmu("CStair3")).unwrap();
+    sys.set_from_text("max_count=3").unwrap();
+    let mut o = RunOptions::for_system(&sys);
+    o.step = 0.1;
+    let mut m = cosim::Master::new(&sys, o).unwrap();
+    m.initialize().unwrap();
+    let t = m.step_until(f64::INFINITY).unwrap();
+    assert!((t - 0.75).abs() < 1e-12, "{t}");
+    assert_eq!(m.terminated_by().map(|(c, _)| c), Some("CStair3"));
+    assert!(m.finished() && m.step().is_err());
+}
