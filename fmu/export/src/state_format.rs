@@ -259,3 +259,109 @@ pub(crate) fn read<M: Model>(table: &Table, bytes: &[u8]) -> Result<Snapshot<M>,
     }
     Ok(s)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sampled_lag::SampledLag;
+    use crate::{Model, Values};
+
+    /// SampledLag with one more field in its state: what a later build
+    /// with a changed internal state would be.
+    struct Extended(SampledLag, f64);
+
+    impl Model for Extended {
+        type Error = <SampledLag as Model>::Error;
+        fn description() -> model_description::FmuDescription {
+            SampledLag::description()
+        }
+        fn initialize(v: &mut Values, start: f64) -> Result<Self, Self::Error> {
+            SampledLag::initialize(v, start).map(|m| Extended(m, 0.0))
+        }
+        fn do_step(&mut self, v: &mut Values, t: f64, h: f64) -> Result<(), Self::Error> {
+            self.0.do_step(v, t, h)
+        }
+        fn rebuild(v: &Values, start: f64) -> Option<Result<Self, Self::Error>> {
+            SampledLag::rebuild(v, start).map(|r| r.map(|m| Extended(m, 0.0)))
+        }
+        fn state_fields(&mut self, f: &mut StateFields) -> Result<(), StateError> {
+            self.0.state_fields(f)?;
+            f.f64("extra", &mut self.1)
+        }
+    }
+
+    /// The same fields as SampledLag, their meaning changed.
+    struct Revised(SampledLag);
+
+    impl Model for Revised {
+        type Error = <SampledLag as Model>::Error;
+        const STATE_REVISION: u32 = 2;
+        fn description() -> model_description::FmuDescription {
+            SampledLag::description()
+        }
+        fn initialize(v: &mut Values, start: f64) -> Result<Self, Self::Error> {
+            SampledLag::initialize(v, start).map(Revised)
+        }
+        fn do_step(&mut self, v: &mut Values, t: f64, h: f64) -> Result<(), Self::Error> {
+            self.0.do_step(v, t, h)
+        }
+        fn rebuild(v: &Values, start: f64) -> Option<Result<Self, Self::Error>> {
+            SampledLag::rebuild(v, start).map(|r| r.map(Revised))
+        }
+        fn state_fields(&mut self, f: &mut StateFields) -> Result<(), StateError> {
+            self.0.state_fields(f)
+        }
+    }
+
+    fn table() -> Table {
+        Table::new(SampledLag::description()).unwrap()
+    }
+
+    fn bytes_of<M: Model>(t: &Table) -> Vec<u8> {
+        let mut s = shape::<M>(t).unwrap();
+        let mut out = vec![0u8; size(t, &mut s).unwrap()];
+        write(t, &mut s, &mut out).unwrap();
+        out
+    }
+
+    #[test]
+    fn a_changed_internal_state_is_another_layout() {
+        let (a, b, c) = (table(), table(), table());
+        let lag = layout::<SampledLag>(&a).unwrap();
+        assert_ne!(lag, layout::<Extended>(&b).unwrap(), "a field added");
+        assert_ne!(lag, layout::<Revised>(&c).unwrap(), "STATE_REVISION raised");
+        // The GUID is the same (the interface did not change); the layout refuses.
+        let old = bytes_of::<SampledLag>(&a);
+        for e in [
+            read::<Extended>(&b, &old).err().unwrap(),
+            read::<Revised>(&c, &old).err().unwrap(),
+        ] {
+            assert!(
+                matches!(
+                    e,
+                    StateError::Layout {
+                        model: "SampledLag",
+                        ..
+                    }
+                ),
+                "{e}"
+            );
+            assert!(
+                e.to_string()
+                    .contains("another version of its internal state"),
+                "{e}"
+            );
+        }
+        assert!(read::<SampledLag>(&table(), &old).is_ok());
+    }
+
+    #[test]
+    fn every_state_of_a_model_has_one_size_once_it_has_a_model() {
+        let t = table();
+        let mut s = shape::<SampledLag>(&t).unwrap();
+        let n = size(&t, &mut s).unwrap();
+        s.stop_time = Some(10.0);
+        s.values.set_real(crate::sampled_lag::table::U, 3.0);
+        assert_eq!(size(&t, &mut s).unwrap(), n);
+    }
+}
