@@ -1,8 +1,10 @@
 //! The knee-rehabilitation study over the generic co-simulation core
 //! ([`cosim`]): the paper's experiment, its report and figures, parameter
-//! sweeps, and the robot-kinematics command line.
+//! sweeps, and what the robot-kinematics command writes (reports, heat maps).
 
 pub mod experiment;
+pub mod heatmap;
+pub mod kinematics;
 pub mod plot;
 pub mod report;
 pub mod sweep;

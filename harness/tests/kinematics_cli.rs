@@ -224,3 +224,74 @@ fn map_writes_csv_and_png() {
     assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n");
     assert!(bytes.len() > 10_000);
 }
+
+#[test]
+fn a_failed_fk_still_prints_its_json_report() {
+    let out = harness(&["fk", "0.9", "0.66", "0.66", "0.8", "--json"]);
+    assert!(!out.status.success());
+    let v: Value = serde_json::from_slice(&out.stdout).expect("JSON on stdout");
+    assert_eq!(v["x"], Value::Null);
+    assert_eq!(v["converged"], Value::Bool(false));
+    assert!(v["iterations"].as_u64().unwrap() >= 1);
+    assert!(v["residual"].as_f64().unwrap() > 1e-3);
+    assert!(v["error"].as_str().unwrap().contains("did not converge"));
+    // Only the convergence keys: no pose report without a pose.
+    assert_eq!(v.as_object().unwrap().len(), 5, "{v}");
+}
+
+#[test]
+fn map_without_png_reports_it_and_prints_a_summary() {
+    let csv = tmp("map-no-png.csv");
+    let v = json(&[
+        "map",
+        "--x-axis",
+        "psi",
+        "--y-axis",
+        "theta",
+        "--resolution",
+        "16x9",
+        "--no-png",
+        "--csv",
+        csv.to_str().unwrap(),
+        "--json",
+    ]);
+    assert_eq!(v["png"], Value::Null);
+    assert_eq!(v["csv"], csv.to_str().unwrap());
+    assert_eq!(
+        (v["x_axis"].as_str(), v["y_axis"].as_str()),
+        (Some("psi"), Some("theta"))
+    );
+    assert_eq!(nums(&v["resolution"]), vec![16.0, 9.0]);
+    let inside = v["cells_within_limits"].as_u64().unwrap();
+    assert!(inside > 0 && inside <= 144);
+    assert!(v["cells_below_omega_lim"].as_u64().unwrap() <= inside);
+    assert_eq!(nums(&v["min_omega_at"]).len(), 4);
+    let out = harness(&[
+        "map",
+        "--resolution",
+        "16x9",
+        "--no-png",
+        "--csv",
+        csv.to_str().unwrap(),
+    ]);
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success(), "{text}");
+    let lines: Vec<&str> = text.lines().collect();
+    assert_eq!(lines.len(), 6, "{text}");
+    assert!(lines[0].starts_with("map        min Omega over psi (16 samples) x z (9 samples)"));
+    assert!(lines[4].contains("a Type II singularity is reachable"));
+    assert_eq!(lines[5], format!("wrote      {}", csv.display()));
+    // A PNG that cannot be written is named, after the CSV was written.
+    fails(
+        &[
+            "map",
+            "--resolution",
+            "4",
+            "--csv",
+            csv.to_str().unwrap(),
+            "--png",
+            "/nonexistent/dir/m.png",
+        ],
+        "cannot write /nonexistent/dir/m.png",
+    );
+}

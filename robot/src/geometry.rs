@@ -9,7 +9,8 @@ use std::path::{Path, PathBuf};
 use nalgebra::Vector3;
 use serde::Deserialize;
 
-use crate::coordinates::{JointRange, GEOMETRY_NAMES};
+use crate::coordinates::{JointRange, Joints, GEOMETRY_NAMES};
+use crate::kinematics::LimitViolation;
 use crate::mass::MassProperties;
 
 /// `RParam = [R1, R2, R3, d_s, beta_FD, beta_FI, Rm1, Rm2, Rm3, beta_MD, beta_MI]`
@@ -188,6 +189,31 @@ impl Limits {
     /// The strokes of the four actuators.
     pub fn actuators(&self) -> [JointRange; 4] {
         [0, 1, 2, 3].map(|i| self.actuator(i))
+    }
+
+    /// The first actuator (1-based in the error) whose length in `q` is
+    /// outside its stroke; NaN is outside.
+    pub fn check_actuators(&self, q: &Joints) -> Result<(), LimitViolation> {
+        for (i, range) in self.actuators().iter().enumerate() {
+            let q = q[i];
+            if range.contains(q) {
+                continue;
+            }
+            return Err(if q > range.max {
+                LimitViolation::ActuatorMax {
+                    actuator: i + 1,
+                    q,
+                    max: range.max,
+                }
+            } else {
+                LimitViolation::ActuatorMin {
+                    actuator: i + 1,
+                    q,
+                    min: range.min,
+                }
+            });
+        }
+        Ok(())
     }
 }
 

@@ -7,7 +7,8 @@ use crate::{Joints, Pose, Robot};
 
 /// Passive joint angles (rad): `q_l1`, `q_l2` of the three UPS limbs'
 /// universal joints and `q41` of the central limb's revolute joint.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+/// Serialises as an object with these field names.
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize)]
 pub struct Passive {
     pub q11: f64,
     pub q12: f64,
@@ -251,25 +252,7 @@ impl Robot {
     /// First violated limit, in the order actuators, spherical joints, universal joint.
     pub fn check_limits(&self, x: &Pose, ik: &Ik) -> Result<(), LimitViolation> {
         let lim = &self.limits;
-        for (i, range) in lim.actuators().iter().enumerate() {
-            let q = ik.q[i];
-            if range.contains(q) {
-                continue;
-            }
-            return Err(if q > range.max {
-                LimitViolation::ActuatorMax {
-                    actuator: i + 1,
-                    q,
-                    max: range.max,
-                }
-            } else {
-                LimitViolation::ActuatorMin {
-                    actuator: i + 1,
-                    q,
-                    min: range.min,
-                }
-            });
-        }
+        lim.check_actuators(&ik.q)?;
         for (l, &angle) in ik.spherical.iter().enumerate() {
             if !(angle < lim.spherical_max) {
                 return Err(LimitViolation::Spherical {

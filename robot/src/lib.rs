@@ -18,6 +18,7 @@ mod kinematics;
 mod map;
 mod mass;
 mod omega;
+mod report;
 
 mod coordinates;
 
@@ -34,8 +35,9 @@ pub use kinematics::{
     angles_from_rotation, det4, rotation, FkSolution, Ik, KinematicsError, LimitViolation, Passive,
     DET_SINGULAR, FK_MAX_ITERATIONS, FK_TOLERANCE,
 };
-pub use map::{GridAxis, MapCell, MapError};
+pub use map::{GridAxis, MapCell, MapError, MapSummary, DEFAULT_MAP_RANGES};
 pub use mass::{BodyInertia, MassProperties};
 pub use omega::{
     adjugate, omega_from_jacobian, omega_from_twists, OmegaReport, OutputTwist, Screw, M_PA,
 };
+pub use report::PoseReport;

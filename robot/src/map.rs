@@ -46,6 +46,47 @@ pub struct MapCell {
     pub reachable: bool,
 }
 
+/// The range of each pose coordinate a map spans unless told otherwise
+/// (m, m, rad, rad): the workspace around the neutral pose, a little beyond
+/// the joint limits, with the singularity at psi ~ -34 deg inside.
+pub const DEFAULT_MAP_RANGES: [(f64, f64); 4] = [
+    (-0.1, 0.1),
+    (0.65, 0.85),
+    ((-30f64).to_radians(), 30f64.to_radians()),
+    ((-45f64).to_radians(), 15f64.to_radians()),
+];
+
+/// What a map says about the reachable workspace within the joint limits.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MapSummary {
+    pub cells: usize,
+    /// Cells whose pose keeps every joint limit.
+    pub within_limits: usize,
+    /// Cells within the limits whose min Omega is below the threshold.
+    pub below_omega_lim: usize,
+    /// The cell within the limits with the smallest min Omega (the first on a tie).
+    pub lowest: Option<MapCell>,
+    /// det J takes both signs within the limits: a Type II singularity is
+    /// reachable without leaving them.
+    pub det_j_changes_sign: bool,
+}
+
+impl MapSummary {
+    /// Summarises `cells` against the singularity threshold `omega_lim` (deg).
+    pub fn new(cells: &[MapCell], omega_lim: f64) -> MapSummary {
+        let inside = || cells.iter().filter(|c| c.within_limits);
+        MapSummary {
+            cells: cells.len(),
+            within_limits: inside().count(),
+            below_omega_lim: inside().filter(|c| c.min_omega < omega_lim).count(),
+            lowest: inside()
+                .min_by(|p, q| p.min_omega.total_cmp(&q.min_omega))
+                .copied(),
+            det_j_changes_sign: inside().any(|c| c.det_j < 0.0) && inside().any(|c| c.det_j > 0.0),
+        }
+    }
+}
+
 /// Why a map request was rejected.
 #[derive(Clone, Copy, Debug, PartialEq, thiserror::Error)]
 pub enum MapError {
@@ -147,9 +188,8 @@ impl Robot {
 mod tests {
     use super::*;
 
-    #[test]
-    fn map_covers_the_grid_and_finds_the_singularity() {
-        let r = Robot::paper();
+    /// psi from -40 to 0 deg (41 samples) by z from 0.70 to `z_max` (3 samples).
+    fn axes(z_max: f64) -> (GridAxis, GridAxis) {
         let a = GridAxis {
             coord: 3,
             min: -40f64.to_radians(),
@@ -159,9 +199,16 @@ mod tests {
         let b = GridAxis {
             coord: 1,
             min: 0.70,
-            max: 0.80,
+            max: z_max,
             steps: 3,
         };
+        (a, b)
+    }
+
+    #[test]
+    fn map_covers_the_grid_and_finds_the_singularity() {
+        let r = Robot::paper();
+        let (a, b) = axes(0.80);
         let cells = r.omega_map(&Pose::NEUTRAL, a, b).unwrap();
         assert_eq!(cells.len(), 41 * 3);
         assert_eq!((cells[42].i, cells[42].j), (1, 1));
@@ -177,5 +224,39 @@ mod tests {
         assert!(r
             .omega_map(&Pose::zeros(), a, GridAxis { steps: 1, ..b })
             .is_err());
+    }
+
+    #[test]
+    fn the_summary_counts_the_cells_within_the_limits() {
+        let r = Robot::paper();
+        // z up to 0.90 m: the top row is above actuator 4's stroke.
+        let (a, b) = axes(0.90);
+        let cells = r.omega_map(&Pose::NEUTRAL, a, b).unwrap();
+        let s = MapSummary::new(&cells, 2.0);
+        assert_eq!(s.cells, 123);
+        let inside: Vec<&MapCell> = cells.iter().filter(|c| c.within_limits).collect();
+        assert!(!inside.is_empty() && inside.len() < 123 && !cells[122].within_limits);
+        assert_eq!(s.within_limits, inside.len());
+        let below = inside.iter().filter(|c| c.min_omega < 2.0).count();
+        assert!(below > 0 && below < inside.len());
+        assert_eq!(s.below_omega_lim, below);
+        let lowest = s.lowest.unwrap();
+        assert!(lowest.within_limits && inside.iter().all(|c| c.min_omega >= lowest.min_omega));
+        assert!(s.det_j_changes_sign);
+        // Right of the singularity only: det J keeps its sign.
+        let right = GridAxis {
+            min: -20f64.to_radians(),
+            ..a
+        };
+        let cells = r.omega_map(&Pose::NEUTRAL, right, b).unwrap();
+        assert!(!MapSummary::new(&cells, 2.0).det_j_changes_sign);
+        let none = MapSummary::new(&[], 2.0);
+        assert_eq!((none.cells, none.lowest), (0, None));
+    }
+
+    #[test]
+    fn the_default_ranges_are_in_radians() {
+        assert_eq!(DEFAULT_MAP_RANGES[2].1, 30f64.to_radians());
+        assert_eq!(DEFAULT_MAP_RANGES[3].0, -(45f64.to_radians()));
     }
 }

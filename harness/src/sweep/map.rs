@@ -1,34 +1,32 @@
 //! The loss-of-control map: one panel per controller, cells of the two map
-//! axes coloured by the fraction of runs that lost control, plus a panel of
-//! where the paper's result holds (the conventional controller lost
-//! control, the complemented kept it, on the same point).
+//! axes coloured by the fraction of runs that lost control (green none, red
+//! all), plus a panel of where the paper's result holds (the conventional
+//! controller lost control, the complemented kept it, on the same point).
+//! Drawn by [`crate::heatmap`].
 
 use std::path::Path;
 
-use plotters::prelude::*;
-
 use super::{Row, SweepError, SweepSpec};
 use crate::experiment::Variant;
+use crate::heatmap::{self, Axis, ColourScale, Figure, Panel, Style};
 
+const STYLE: Style = Style {
+    caption: 15,
+    margin: 12,
+    x_label_area: 44,
+    y_label_area: 60,
+    tick_labels: 12,
+    axis_desc: 14,
+    cell_text: 12,
+    legend: 14,
+};
+
+/// Runs of one grid point: how many hit the panel's outcome.
 struct Cell {
     x: usize,
     y: usize,
     hits: usize,
     total: usize,
-}
-
-fn colour(rate: f64) -> RGBColor {
-    // Green (kept) to red (lost) through yellow.
-    let r = rate.clamp(0.0, 1.0);
-    if r < 0.5 {
-        RGBColor((60.0 + 390.0 * r) as u8, 180, 80)
-    } else {
-        RGBColor(
-            250,
-            (180.0 - 300.0 * (r - 0.5)) as u8,
-            (80.0 - 100.0 * (r - 0.5)) as u8,
-        )
-    }
 }
 
 /// Rates per cell of `(x_axis, y_axis)` for the rows chosen by `pick`.
@@ -107,82 +105,38 @@ pub fn draw_map(spec: &SweepSpec, rows: &[Row], path: &Path) -> Result<(), Sweep
             true,
         ));
     }
-    let plot_err = |message: String| SweepError::Io {
+    let labels = |vs: &[f64]| vs.iter().map(|v| format!("{v:.3}")).collect::<Vec<_>>();
+    let panels = panels
+        .into_iter()
+        .map(|(title, cells, hits_are_good)| Panel {
+            title,
+            x: Axis::cells(ax, labels(xs)),
+            y: Axis::cells(ay, labels(ys)),
+            cells: cells
+                .iter()
+                .map(|c| {
+                    let rate = c.hits as f64 / c.total as f64;
+                    // Red always marks the unwanted outcome.
+                    let bad = if hits_are_good { 1.0 - rate } else { rate };
+                    heatmap::Cell {
+                        centre: (c.x as f64, c.y as f64),
+                        colour: ColourScale::GreenRed.colour(bad),
+                        text: Some(format!("{}/{}", c.hits, c.total)),
+                    }
+                })
+                .collect(),
+            contours: Vec::new(),
+            colour_bar: None,
+            style: STYLE,
+        })
+        .collect::<Vec<_>>();
+    let figure = Figure {
+        size: (560 * panels.len() as u32, 560),
+        title: Some((format!("sweep {}: {} runs", spec.name, rows.len()), 22)),
+        panels,
+    };
+    heatmap::write(path, &figure).map_err(|e| SweepError::Io {
         path: path.to_path_buf(),
-        message,
-    };
-    let size = (560 * panels.len() as u32, 560u32);
-    crate::plot::write_png(path, size, |buf| {
-        let root = BitMapBackend::with_buffer(buf, size).into_drawing_area();
-        root.fill(&WHITE)?;
-        let root = root.titled(
-            &format!("sweep {}: {} runs", spec.name, rows.len()),
-            ("sans-serif", 22),
-        )?;
-        let areas = root.split_evenly((1, panels.len()));
-        for (area, (title, cs, good)) in areas.iter().zip(&panels) {
-            draw_panel(area, title, ax, ay, xs, ys, cs, *good)?;
-        }
-        root.present()?;
-        Ok(())
+        message: e.to_string(),
     })
-    .map_err(|e| plot_err(e.to_string()))
-}
-
-#[allow(clippy::too_many_arguments)]
-fn draw_panel(
-    area: &DrawingArea<BitMapBackend<'_>, plotters::coord::Shift>,
-    title: &str,
-    ax: &str,
-    ay: &str,
-    xs: &[f64],
-    ys: &[f64],
-    cells: &[Cell],
-    hits_are_good: bool,
-) -> Result<(), Box<dyn std::error::Error>> {
-    let (nx, ny) = (xs.len() as f64, ys.len() as f64);
-    let mut chart = ChartBuilder::on(area)
-        .caption(title, ("sans-serif", 15))
-        .margin(12)
-        .x_label_area_size(44)
-        .y_label_area_size(60)
-        .build_cartesian_2d(-0.5..nx - 0.5, -0.5..ny - 0.5)?;
-    let xl = |v: &f64| {
-        xs.get(v.round() as usize)
-            .filter(|_| (v - v.round()).abs() < 1e-6)
-            .map_or(String::new(), |x| format!("{x:.3}"))
-    };
-    let yl = |v: &f64| {
-        ys.get(v.round() as usize)
-            .filter(|_| (v - v.round()).abs() < 1e-6)
-            .map_or(String::new(), |y| format!("{y:.3}"))
-    };
-    chart
-        .configure_mesh()
-        .disable_mesh()
-        .x_labels(xs.len().min(12))
-        .y_labels(ys.len().min(12))
-        .x_label_formatter(&xl)
-        .y_label_formatter(&yl)
-        .x_desc(ax)
-        .y_desc(ay)
-        .label_style(("sans-serif", 12))
-        .axis_desc_style(("sans-serif", 14))
-        .draw()?;
-    for c in cells {
-        let rate = c.hits as f64 / c.total as f64;
-        // Red always marks the unwanted outcome.
-        let rate = if hits_are_good { 1.0 - rate } else { rate };
-        let (x, y) = (c.x as f64, c.y as f64);
-        chart.draw_series(std::iter::once(Rectangle::new(
-            [(x - 0.5, y - 0.5), (x + 0.5, y + 0.5)],
-            colour(rate).filled(),
-        )))?;
-        chart.draw_series(std::iter::once(Text::new(
-            format!("{}/{}", c.hits, c.total),
-            (x - 0.22, y + 0.12),
-            ("sans-serif", 12).into_font(),
-        )))?;
-    }
-    Ok(())
 }
