@@ -50,6 +50,8 @@ pub struct Config {
     pub watchdog: WatchdogConfig,
     #[serde(default)]
     pub log: LogConfig,
+    #[serde(default)]
+    pub control: ControlConfig,
     /// Directory the relative paths in this file are resolved against.
     #[serde(skip)]
     pub base_dir: PathBuf,
@@ -93,6 +95,42 @@ impl Default for WatchdogConfig {
 
 fn default_watchdog_timeout() -> f64 {
     0.05
+}
+
+/// Live parameter changes through the control socket.
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct ControlConfig {
+    /// Take changes of the controller's tunable parameters while the loop
+    /// runs (false: no control socket).
+    #[serde(default = "yes")]
+    pub enabled: bool,
+    /// The control socket's path. Default: beside the session log
+    /// (`--log run.csv` listens on `run.sock`); without either, none.
+    #[serde(default)]
+    pub socket: Option<PathBuf>,
+    /// Changes applied in one cycle at most, between two doSteps (the rest
+    /// wait for the next cycle).
+    #[serde(default = "default_max_per_cycle")]
+    pub max_per_cycle: usize,
+}
+
+impl Default for ControlConfig {
+    fn default() -> Self {
+        ControlConfig {
+            enabled: true,
+            socket: None,
+            max_per_cycle: default_max_per_cycle(),
+        }
+    }
+}
+
+fn yes() -> bool {
+    true
+}
+
+fn default_max_per_cycle() -> usize {
+    4
 }
 
 /// What a failing log does to the run.

@@ -1,6 +1,7 @@
 //! The controller FMU's side of the loop: its public variable names (from
-//! the FMU's table, `fmu/admittance_controller/table`) and one control
-//! cycle, set inputs, doStep, get outputs.
+//! the FMU's table, `fmu/admittance_controller/table`), one control
+//! cycle (set inputs, doStep, get outputs), and a live parameter change
+//! between two cycles.
 
 use std::sync::LazyLock;
 
@@ -8,7 +9,7 @@ use admittance_controller_table as t;
 
 use crate::backend::Reading;
 use crate::config::ReferenceConfig;
-use crate::model::{apply_parameters, Group, Model, ModelError, Role};
+use crate::model::{apply_parameters, Group, Kind, Model, ModelError, Role};
 
 /// The names of `vrs` in the controller FMU's table.
 fn names<const N: usize>(vrs: [u32; N]) -> [&'static str; N] {
@@ -38,6 +39,23 @@ pub static VOLTS: LazyLock<[&'static str; 4]> = LazyLock::new(|| names(t::U_VRS)
 /// lengths before granting a fault reset).
 pub static JOINT_COMMAND: LazyLock<[&'static str; 4]> = LazyLock::new(|| names(t::Q_D_VRS));
 
+/// What the FMU made of a live parameter change.
+#[derive(Debug)]
+pub enum SetResult {
+    /// Applied: the value before, and the value read back after.
+    Applied { old: f64, new: f64 },
+    /// Refused by the FMU, which kept `old` (read back to be sure).
+    Refused { old: f64, reason: ModelError },
+}
+
+/// A parameter of the model: where it is, and where it is logged.
+#[derive(Debug, Clone, Copy)]
+struct Parameter {
+    vr: u32,
+    kind: Kind,
+    log_at: usize,
+}
+
 pub struct Controller {
     model: Box<dyn Model>,
     inputs: Group,
@@ -48,8 +66,22 @@ pub struct Controller {
     log_values: Vec<f64>,
     /// Where q1_d..q4_d sit in `log_values` (None: the model lacks them).
     joint_command_at: Option<[usize; 4]>,
+    parameters: Vec<Parameter>,
     stepped: bool,
     u: [f64; 4],
+}
+
+/// Whether an error of a set call leaves the instance usable: a status the
+/// FMU returned short of fmi2Fatal is a refusal of that value.
+fn is_refusal(e: &ModelError) -> bool {
+    match e {
+        ModelError::Fmi {
+            source: fmi_import::Error::Status { status, .. },
+            ..
+        } => *status != fmi_import::Status::Fatal,
+        ModelError::BadValue { .. } => true,
+        _ => false,
+    }
 }
 
 impl Controller {
@@ -83,8 +115,19 @@ impl Controller {
             .map(|v| v.name.clone())
             .collect();
         let mut params = Group::new(model.as_ref(), &param_names)?;
-        model.initialize(0.0)?;
         let n = logged.len();
+        let parameters = param_names
+            .iter()
+            .enumerate()
+            .map(|(k, name)| {
+                model.find(name).map(|v| Parameter {
+                    vr: v.vr,
+                    kind: v.kind,
+                    log_at: n + k,
+                })
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        model.initialize(0.0)?;
         let mut log_values = vec![f64::NAN; n + params.len()];
         params.get(model.as_mut(), &mut log_values[n..])?;
         let mut log_names = logged.names.clone();
@@ -103,6 +146,7 @@ impl Controller {
             input_values: [0.0; 20],
             log_values,
             joint_command_at,
+            parameters,
             stepped: false,
             u: [0.0; 4],
         })
@@ -144,6 +188,78 @@ impl Controller {
             .get(self.model.as_mut(), &mut self.log_values[..n])?;
         self.stepped = true;
         Ok(u)
+    }
+
+    /// Sets the parameter `vr` between two steps (Integer and Boolean
+    /// values carried as whole numbers) and reads it back. The FMU is the
+    /// judge: a value it refuses is `Refused` with its reason and the old
+    /// value kept; `Err` is a failure of the controller itself (fmi2Fatal,
+    /// a refused value that changed anyway, a read that fails), which the
+    /// loop treats as a controller fault. A refusal builds its message
+    /// (allocates); an accepted change does not.
+    pub fn set_parameter(&mut self, vr: u32, value: f64) -> Result<SetResult, ModelError> {
+        let Some(p) = self.parameters.iter().copied().find(|p| p.vr == vr) else {
+            return Ok(SetResult::Refused {
+                old: f64::NAN,
+                reason: ModelError::BadValue {
+                    model: self.model.name().into(),
+                    name: format!("vr {vr}"),
+                    reason: "not a parameter of this FMU".into(),
+                },
+            });
+        };
+        let old = self.read(p)?;
+        let written = match p.kind {
+            Kind::Real => self.model.set_real(&[vr], &[value]),
+            Kind::Integer if value.fract() == 0.0 && value.abs() <= f64::from(i32::MAX) => {
+                self.model.set_integer(&[vr], &[value as i32])
+            }
+            Kind::Boolean if value == 0.0 || value == 1.0 => {
+                self.model.set_boolean(&[vr], &[value == 1.0])
+            }
+            _ => Err(ModelError::BadValue {
+                model: self.model.name().into(),
+                name: format!("vr {vr}"),
+                reason: format!("{value} is not a {:?} value", p.kind),
+            }),
+        };
+        let now = self.read(p)?;
+        self.log_values[p.log_at] = now;
+        match written {
+            Ok(()) => Ok(SetResult::Applied { old, new: now }),
+            Err(e) if is_refusal(&e) && now.to_bits() == old.to_bits() => {
+                Ok(SetResult::Refused { old, reason: e })
+            }
+            Err(e) if is_refusal(&e) => Err(ModelError::BadValue {
+                model: self.model.name().into(),
+                name: format!("vr {vr}"),
+                reason: format!(
+                    "the FMU refused {value} ({e}) but the value changed from {old} to {now}"
+                ),
+            }),
+            Err(e) => Err(e),
+        }
+    }
+
+    fn read(&mut self, p: Parameter) -> Result<f64, ModelError> {
+        Ok(match p.kind {
+            Kind::Real => {
+                let mut v = [0.0];
+                self.model.get_real(&[p.vr], &mut v)?;
+                v[0]
+            }
+            Kind::Integer => {
+                let mut v = [0];
+                self.model.get_integer(&[p.vr], &mut v)?;
+                f64::from(v[0])
+            }
+            Kind::Boolean => {
+                let mut v = [false];
+                self.model.get_boolean(&[p.vr], &mut v)?;
+                f64::from(u8::from(v[0]))
+            }
+            Kind::Other => f64::NAN,
+        })
     }
 
     /// The joint command q_d of the last successful step; None before one,

@@ -145,6 +145,12 @@ impl Model for FmuModel {
     fn get_boolean(&mut self, vrs: &[u32], out: &mut [bool]) -> Result<(), ModelError> {
         self.inst.get_boolean(vrs, out).map_err(|e| self.fmi(e))
     }
+    fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> Result<(), ModelError> {
+        self.inst.set_integer(vrs, values).map_err(|e| self.fmi(e))
+    }
+    fn set_boolean(&mut self, vrs: &[u32], values: &[bool]) -> Result<(), ModelError> {
+        self.inst.set_boolean(vrs, values).map_err(|e| self.fmi(e))
+    }
     fn terminate(&mut self) {
         if self.initialized {
             let _ = self.inst.terminate();

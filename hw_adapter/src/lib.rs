@@ -5,6 +5,7 @@
 //! `robot_io` over `daqnavi` + `natnet` + `netft`), lets the `safety` layer
 //! judge every reading and command, steps the controller FMU (`controller`
 //! over `model` / `fmu`), writes the drives and logs the cycle (`csvlog`).
+//! `live` takes parameter changes from the control socket to the loop.
 //! `loopback` holds the wire-format test servers (NatNet, RDT) that the tests
 //! and the `hw_adapter loopback` command use.
 
@@ -15,6 +16,7 @@ pub mod csvlog;
 pub mod daqnavi;
 pub mod fmu;
 pub mod isolation;
+pub mod live;
 pub mod loopback;
 pub mod model;
 pub mod natnet;

@@ -1,8 +1,10 @@
 //! `hw_adapter`: the controller FMU live at 100 Hz.
 //!
-//! `hw_adapter run --config FILE [--duration S] [--log CSV] [--summary JSON]`
-//! runs the loop; `hw_adapter loopback natnet|netft ...` serves the sensor
-//! wire formats on 127.0.0.1 for bench checks and the cross-check tests.
+//! `hw_adapter run --config FILE [--duration S] [--log CSV] [--summary JSON]
+//! [--control-socket P]` runs the loop; `hw_adapter set --socket P
+//! NAME=VALUE...` changes the running controller's tunable parameters;
+//! `hw_adapter loopback natnet|netft ...` serves the sensor wire formats on
+//! 127.0.0.1 for bench checks and the cross-check tests.
 
 use std::io::Write as _;
 use std::path::{Path, PathBuf};
@@ -45,6 +47,21 @@ enum Command {
         /// Summary JSON (cycles, overruns, latencies, faults).
         #[arg(long)]
         summary: Option<PathBuf>,
+        /// Listen for live parameter changes here (overrides
+        /// `control.socket`; default: beside the log, `run.csv` -> `run.sock`).
+        #[arg(long)]
+        control_socket: Option<PathBuf>,
+    },
+    /// Change tunable parameters of a running `run` through its control socket.
+    Set {
+        /// The run's control socket.
+        #[arg(long)]
+        socket: PathBuf,
+        /// List the tunable parameters with their bounds and values instead.
+        #[arg(long)]
+        list: bool,
+        /// NAME=VALUE, applied in this order (each from the next cycle on).
+        assignments: Vec<String>,
     },
     /// Host the controller FMU for a running `run` (started by it, not by hand).
     #[command(hide = true)]
@@ -110,7 +127,13 @@ fn main() -> ExitCode {
             duration,
             log,
             summary,
-        } => run(config, duration, log, summary),
+            control_socket,
+        } => run(config, duration, log, summary, control_socket),
+        Command::Set {
+            socket,
+            list,
+            assignments,
+        } => set(&socket, list, &assignments),
         Command::HostController { config, shm_fd } => {
             match hw_adapter::isolation::host::serve(&config, shm_fd) {
                 Ok(()) => ExitCode::SUCCESS,
@@ -155,11 +178,61 @@ fn write_json(path: &Path, value: &serde_json::Value) -> Result<(), String> {
     })
 }
 
+/// `hw_adapter set`: prints every answer; fails when one is not `applied`.
+fn set(socket: &Path, list: bool, assignments: &[String]) -> ExitCode {
+    if !list && assignments.is_empty() {
+        eprintln!("hw_adapter set: give NAME=VALUE assignments or --list");
+        return ExitCode::FAILURE;
+    }
+    let mut client = match hw_adapter::live::Client::connect(socket) {
+        Ok(c) => c,
+        Err(e) => {
+            eprintln!(
+                "hw_adapter set: cannot connect to the control socket {}: {e}",
+                socket.display()
+            );
+            return ExitCode::FAILURE;
+        }
+    };
+    let mut all_applied = true;
+    let mut ask = |line: String| match client.request(&line) {
+        Ok(answers) => {
+            for a in answers {
+                all_applied &= list || a.starts_with("applied ");
+                println!("{a}");
+            }
+            true
+        }
+        Err(e) => {
+            eprintln!("hw_adapter set: {}: {e}", socket.display());
+            false
+        }
+    };
+    if list && !ask("list".into()) {
+        return ExitCode::FAILURE;
+    }
+    for a in assignments {
+        if !a.contains('=') {
+            eprintln!("hw_adapter set: `{a}`: expected NAME=VALUE");
+            return ExitCode::FAILURE;
+        }
+        if !ask(format!("set {a}")) {
+            return ExitCode::FAILURE;
+        }
+    }
+    if all_applied {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::FAILURE
+    }
+}
+
 fn run(
     config: PathBuf,
     duration: Option<f64>,
     log: Option<PathBuf>,
     summary: Option<PathBuf>,
+    control_socket: Option<PathBuf>,
 ) -> ExitCode {
     hw_adapter::rt::signals::ignore_file_size_limit();
     let cfg = match Config::from_file(&config) {
@@ -169,6 +242,11 @@ fn run(
             return ExitCode::FAILURE;
         }
     };
+    let mut cfg = cfg;
+    if let Some(p) = control_socket {
+        cfg.control.socket = Some(p);
+        cfg.control.enabled = true;
+    }
     if duration.is_some_and(|d| !d.is_finite() || d <= 0.0) {
         eprintln!("hw_adapter: error: --duration must be positive");
         return ExitCode::FAILURE;
@@ -222,6 +300,19 @@ fn run(
                 eprintln!(
                     "hw_adapter: fault at t = {:.2} s (cycle {}): {}",
                     f.time, f.cycle, f.detail
+                );
+            }
+            for c in &s.parameter_changes {
+                eprintln!(
+                    "hw_adapter: parameter {} at t = {:.2} s (cycle {}): {} {} -> {}{}{}",
+                    c.outcome,
+                    c.time,
+                    c.cycle,
+                    c.name,
+                    c.old,
+                    c.new,
+                    if c.reason.is_empty() { "" } else { ": " },
+                    c.reason
                 );
             }
             if let Some(p) = &summary {

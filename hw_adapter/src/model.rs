@@ -66,7 +66,23 @@ pub trait Model {
     fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Result<(), ModelError>;
     fn get_integer(&mut self, vrs: &[u32], out: &mut [i32]) -> Result<(), ModelError>;
     fn get_boolean(&mut self, vrs: &[u32], out: &mut [bool]) -> Result<(), ModelError>;
+    /// Integer and Boolean writes are needed only for a live parameter
+    /// change (every input is Real); a model without them refuses.
+    fn set_integer(&mut self, vrs: &[u32], _values: &[i32]) -> Result<(), ModelError> {
+        Err(self.not_settable(vrs, "Integer"))
+    }
+    fn set_boolean(&mut self, vrs: &[u32], _values: &[bool]) -> Result<(), ModelError> {
+        Err(self.not_settable(vrs, "Boolean"))
+    }
     fn terminate(&mut self);
+
+    fn not_settable(&self, vrs: &[u32], kind: &str) -> ModelError {
+        ModelError::BadValue {
+            model: self.name().to_string(),
+            name: format!("vr {vrs:?}"),
+            reason: format!("this model cannot set {kind} variables"),
+        }
+    }
 
     fn find(&self, name: &str) -> Result<&VarInfo, ModelError> {
         self.variables()

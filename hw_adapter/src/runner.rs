@@ -1,5 +1,6 @@
 //! The 100 Hz loop: absolute deadlines, per cycle read sensors -> safety ->
-//! controller doStep -> safety -> write drives -> log, and the summary.
+//! live parameter changes -> controller doStep -> safety -> write drives ->
+//! log, and the summary.
 
 use std::path::Path;
 use std::time::Duration;
@@ -9,7 +10,8 @@ use serde::Serialize;
 use crate::backend::Backend;
 use crate::config::{Config, LogErrorPolicy};
 use crate::csvlog::{CsvLog, LogError};
-use crate::isolation::{ControllerLink, ExchangeSummary, StepOutcome};
+use crate::isolation::{ControllerLink, ExchangeSummary, SetOutcome, StepOutcome};
+use crate::live::{self, ChangeRecord, ControlServer, LiveError, ServerOptions};
 use crate::rt::{self, clock, signals, stats::Timing, stats::TimingSummary, RtSetup};
 use crate::safety::{Fault, Gravity, Safety};
 use crate::watchdog::Watchdog;
@@ -74,6 +76,10 @@ pub struct Summary {
     /// Every refused reset: why, and when.
     pub reset_refusals: Vec<RefusalEntry>,
     pub backend_statistics: serde_json::Map<String, serde_json::Value>,
+    /// The control socket the run listened on (live parameter changes).
+    pub control_socket: Option<String>,
+    /// Every live parameter change asked for, applied or refused, in order.
+    pub parameter_changes: Vec<ChangeRecord>,
     /// The drive facts a log needs to turn volts into actuator force
     /// (`drives.newton_per_volt`, `safety.voltage_limit`, `safety.geometry`),
     /// so a live run can be identified from its log and summary alone.
@@ -131,6 +137,8 @@ impl Summary {
                 })
                 .collect(),
             backend_statistics: serde_json::Map::new(),
+            control_socket: None,
+            parameter_changes: Vec::new(),
             newton_per_volt: [0.0; 4],
             voltage_limit: 0.0,
             geometry: String::new(),
@@ -148,6 +156,8 @@ pub enum RunError {
     Signals(std::io::Error),
     #[error("cannot start the watchdog process: {0}")]
     Watchdog(std::io::Error),
+    #[error(transparent)]
+    Control(#[from] LiveError),
 }
 
 /// The robot.* columns of the measured signals, in the order of Reading.
@@ -176,6 +186,26 @@ pub fn run(
     opts: &RunOptions,
     log_path: Option<&Path>,
     hook: &mut dyn CycleHook,
+) -> Result<Summary, RunError> {
+    run_live(cfg, backend, controller, opts, log_path, hook, None)
+}
+
+/// `run` with a control socket (`control`): live parameter changes are
+/// taken from its queue, at most `max_per_cycle` per cycle, each handed to
+/// the controller after the readings are judged and before the cycle's
+/// doStep, so that doStep is the first to run with it. A refused change is
+/// answered and leaves the loop as it was; a controller that fails on one
+/// is a controller fault, as for a failed step. The socket listens from
+/// just before the first cycle (after the watchdog's fork and the log's
+/// creation) until the loop has ended; the summary lists every change.
+pub fn run_live(
+    cfg: &Config,
+    backend: &mut dyn Backend,
+    controller: &mut dyn ControllerLink,
+    opts: &RunOptions,
+    log_path: Option<&Path>,
+    hook: &mut dyn CycleHook,
+    control: Option<&ServerOptions>,
 ) -> Result<Summary, RunError> {
     let period = cfg.r#loop.period_s;
     let period_ns = (period * 1e9).round() as i64;
@@ -242,6 +272,25 @@ pub fn run(
         },
         None => None,
     };
+    let mut server = match control {
+        Some(o) => {
+            let current = live::parameter_values(&controller.log_columns(), controller.log_values());
+            match ControlServer::start(o, current) {
+                Ok(s) => Some(s),
+                Err(e) => {
+                    if let Some(w) = watchdog {
+                        w.finish();
+                    }
+                    if let Some(l) = log {
+                        let _ = l.finish();
+                    }
+                    return Err(RunError::Control(e));
+                }
+            }
+        }
+        None => None,
+    };
+    let mut live = server.as_mut().map(|(_, side)| side);
     let stop_signal = || {
         if opts.handle_signals {
             signals::stop_signal()
@@ -289,6 +338,29 @@ pub fn run(
                     stop.get_or_insert_with(|| "log_write".into());
                 }
                 LogErrorPolicy::Continue => safety.record(f),
+            }
+        }
+        if let Some(live) = live.as_deref_mut() {
+            live.publish_cycle(step);
+            for _ in 0..live.max_per_cycle {
+                if stop.is_some() {
+                    break;
+                }
+                let Some(req) = live.next() else { break };
+                let c = req.change;
+                let outcome =
+                    controller.set_parameter(c.vr, c.value, wake + step_deadline_ns, &stop_signal);
+                live.answer(req, step, t, &outcome);
+                match outcome {
+                    SetOutcome::Failed(f) => safety.raise(f),
+                    SetOutcome::Stopped(sig) => {
+                        safety.raise(Fault::Signal { signal: sig });
+                        stop = Some(sig.to_string());
+                    }
+                    SetOutcome::Applied { .. }
+                    | SetOutcome::Refused { .. }
+                    | SetOutcome::Unavailable => {}
+                }
             }
         }
         // Once the run is ending the controller's answer is not needed.
@@ -395,6 +467,13 @@ pub fn run(
     }
     controller.finish();
     let mut summary = Summary::new(backend.name(), period, timing.summary(), &safety, rt);
+    if let Some((server, side)) = server {
+        // The loop's side goes first: the server then answers what the
+        // loop never took.
+        drop(side);
+        summary.control_socket = Some(server.socket.display().to_string());
+        summary.parameter_changes = server.finish();
+    }
     summary.stop_reason = stop_reason;
     summary.missed_deadlines = missed;
     summary.newton_per_volt = cfg.drives.newton_per_volt;

@@ -6,13 +6,14 @@
 // does not matter, and boxing would only hide the source chain.
 #![allow(clippy::result_large_err)]
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use crate::backend::Backend;
 use crate::config::{Backend as BackendKind, Config, Isolation, SimConfig};
 use crate::controller::Controller;
 use crate::fmu::FmuModel;
 use crate::isolation::{ControllerLink, Hosted, HostedError};
+use crate::live::ServerOptions;
 use crate::model::ModelError;
 use crate::robot_io::{EStopFile, RobotIo, RobotIoError};
 use crate::runner::{self, NoHook, RunError, RunOptions, Summary};
@@ -53,6 +54,9 @@ impl SessionError {
             },
             SessionError::Robot(e) => e.fault(),
             SessionError::Run(RunError::Log(e)) => Fault::LogWrite {
+                detail: e.to_string(),
+            },
+            SessionError::Run(RunError::Control(e)) => Fault::ControlSocket {
                 detail: e.to_string(),
             },
             e @ (SessionError::Run(_)
@@ -230,18 +234,52 @@ pub fn check_controller(cfg: &Config, columns: &[String], values: &[f64]) -> Res
     Ok(())
 }
 
+/// The control socket of a run: `control.socket`, else beside the log
+/// (`run.csv` -> `run.sock`); None when `control.enabled` is false or
+/// there is neither.
+pub fn control_socket(cfg: &Config, log: Option<&Path>) -> Option<PathBuf> {
+    if !cfg.control.enabled {
+        return None;
+    }
+    cfg.control
+        .socket
+        .clone()
+        .or_else(|| log.map(|l| l.with_extension("sock")))
+}
+
+/// The parameter log beside the session log (`run.csv` ->
+/// `run.parameters.csv`): one row per live change.
+pub fn parameter_log(log: &Path) -> PathBuf {
+    log.with_extension("parameters.csv")
+}
+
 /// Opens everything and runs the loop. The controller is opened first and
-/// the drives last, so a bad FMU never energises anything.
+/// the drives last, so a bad FMU never energises anything; the control
+/// socket (when there is one) listens from just before the first cycle
+/// until the loop has ended.
 pub fn run(cfg: &Config, opts: &RunOptions, log: Option<&Path>) -> Result<Summary, SessionError> {
     let mut controller = open_controller(cfg, opts.host_executable.as_deref())?;
     let mut backend = open_backend(cfg)?;
-    Ok(runner::run(
+    let control = control_socket(cfg, log).map(|socket| ServerOptions {
+        socket,
+        events: log.map(parameter_log),
+        period_s: cfg.r#loop.period_s,
+        max_per_cycle: cfg.control.max_per_cycle,
+    });
+    if let Some(o) = &control {
+        eprintln!(
+            "hw_adapter: live parameter changes: hw_adapter set --socket {} NAME=VALUE",
+            o.socket.display()
+        );
+    }
+    Ok(runner::run_live(
         cfg,
         backend.as_mut(),
         controller.as_mut(),
         opts,
         log,
         &mut NoHook,
+        control.as_ref(),
     )?)
 }
 

@@ -562,8 +562,33 @@ pub fn check(cfg: &Config) -> Check {
             format!("must be a whole number of loop periods ({period} s)"),
         ));
     }
+    let c = &cfg.control;
+    if !(1..=MAX_CHANGES_PER_CYCLE).contains(&c.max_per_cycle) {
+        return Err(Invalid::new(
+            "control.max_per_cycle",
+            c.max_per_cycle,
+            format!(
+                "must be 1..={MAX_CHANGES_PER_CYCLE} (each change is one exchange with the \
+                 controller inside the cycle's deadline)"
+            ),
+        ));
+    }
+    if let Some(p) = &c.socket {
+        // sockaddr_un's sun_path holds 108 bytes with the terminating NUL.
+        let len = p.as_os_str().len();
+        if len == 0 || len > 107 {
+            return Err(Invalid::new(
+                "control.socket",
+                format!("{:?}", p.display().to_string()),
+                "must be a path of 1..=107 bytes (a Unix socket address)",
+            ));
+        }
+    }
     Ok(())
 }
+
+/// Most live parameter changes applied in one cycle.
+pub const MAX_CHANGES_PER_CYCLE: usize = 16;
 
 /// FMU parameter overrides: numbers (finite), booleans or strings.
 fn parameters(table: &str, t: &toml::Table) -> Check {

@@ -228,3 +228,130 @@ fn a_bad_config_is_refused_naming_the_field() {
     let e = String::from_utf8_lossy(&out.stderr);
     assert!(!out.status.success() && e.contains("voltage_limt"), "{e}");
 }
+
+/// `hw_adapter set` against a running `hw_adapter run` (sim backend: the
+/// controller, plant and leg FMUs from dist/ in real time): the control
+/// socket beside the log, changes applied and refused with their answers,
+/// the summary and the parameter log beside the session log.
+#[test]
+fn set_changes_a_running_controller_through_its_control_socket() {
+    controller_fmu();
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR"));
+    let tag = free_udp_port();
+    let shipped =
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/config/sim.toml")).unwrap();
+    let estop = dir.join(format!("set-{tag}.estop"));
+    let text = shipped
+        .replace(
+            "isolation = \"process\"",
+            // The shared test VM stalls processes for milliseconds at times.
+            "isolation = \"process\"\nstep_deadline_s = 0.05",
+        )
+        .replace("/tmp/hw_adapter.estop", &estop.display().to_string());
+    // In target/tmp the config's relative dist/ paths resolve upwards.
+    let cfg = dir.join(format!("set-{tag}.toml"));
+    std::fs::write(&cfg, text).unwrap();
+    let log = dir.join(format!("set-{tag}.csv"));
+    let summary = dir.join(format!("set-{tag}.json"));
+    let socket = log.with_extension("sock");
+    let mut run = Command::new(BIN)
+        .args(["run", "--config"])
+        .arg(&cfg)
+        .args(["--duration", "3", "--log"])
+        .arg(&log)
+        .arg("--summary")
+        .arg(&summary)
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let until = std::time::Instant::now() + Duration::from_secs(30);
+    while !socket.exists() {
+        assert!(
+            std::time::Instant::now() < until,
+            "no control socket at {}",
+            socket.display()
+        );
+        assert!(run.try_wait().unwrap().is_none(), "the run ended early");
+        std::thread::sleep(Duration::from_millis(10));
+    }
+    // Changes made once the loop runs (rows in the log, flushed every
+    // 0.5 s), so that the log shows a value before and after.
+    while std::fs::read_to_string(&log).map_or(0, |t| t.lines().count()) < 10 {
+        assert!(std::time::Instant::now() < until, "the log stays empty");
+        assert!(run.try_wait().unwrap().is_none(), "the run ended early");
+        std::thread::sleep(Duration::from_millis(10));
+    }
+    let set = |args: &[&str]| {
+        let out = Command::new(BIN)
+            .args(["set", "--socket"])
+            .arg(&socket)
+            .args(args)
+            .output()
+            .unwrap();
+        (
+            out.status.success(),
+            String::from_utf8(out.stdout).unwrap(),
+        )
+    };
+    let (ok, out) = set(&["Kp4=260000", "deadZone_Fz=1.5"]);
+    assert!(ok, "{out}");
+    let lines: Vec<&str> = out.lines().collect();
+    assert_eq!(lines.len(), 2, "{out}");
+    assert!(
+        lines[0].starts_with("applied Kp4 old=255168.2 new=260000 cycle="),
+        "{out}"
+    );
+    assert!(
+        lines[1].starts_with("applied deadZone_Fz old=0 new=1.5 cycle="),
+        "{out}"
+    );
+    let (ok, out) = set(&["R1=0.35"]);
+    assert!(!ok, "a refused change fails the command");
+    assert!(
+        out.starts_with("refused R1 value=0.35 cycle=") && out.contains("structural"),
+        "{out}"
+    );
+    let (ok, out) = set(&["--list"]);
+    assert!(ok, "{out}");
+    assert!(
+        out.lines().any(|l| l == "tunable Kp4 Real [0, inf] value=260000"),
+        "{out}"
+    );
+    assert!(!out.contains("tunable R1 "), "structural parameters are not listed");
+    let (ok, _) = set(&["Kp4"]);
+    assert!(!ok, "an assignment without a value is refused by the client");
+
+    let status = run.wait().unwrap();
+    let mut stderr = String::new();
+    std::io::Read::read_to_string(&mut run.stderr.take().unwrap(), &mut stderr).unwrap();
+    assert!(status.success(), "{stderr}");
+    assert!(
+        stderr.contains(&format!(
+            "live parameter changes: hw_adapter set --socket {}",
+            socket.display()
+        )),
+        "{stderr}"
+    );
+    assert!(!socket.exists(), "the socket is removed at the end");
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&summary).unwrap()).unwrap();
+    assert_eq!(s["faults"], serde_json::json!([]), "{s}");
+    assert_eq!(s["control_socket"], socket.display().to_string());
+    let changes = s["parameter_changes"].as_array().unwrap();
+    assert_eq!(changes.len(), 3, "{s}");
+    let kp = changes.iter().find(|c| c["name"] == "Kp4").unwrap();
+    assert_eq!(kp["outcome"], "applied");
+    let cycle = kp["cycle"].as_u64().unwrap() as usize;
+    let l = Log::read(&log);
+    let kp4 = l.col("controller.Kp4");
+    assert_eq!(kp4[cycle - 1], 255168.2);
+    assert_eq!(kp4[cycle], 260000.0);
+    let events = std::fs::read_to_string(log.with_extension("parameters.csv")).unwrap();
+    assert_eq!(events.lines().count(), 4, "{events}");
+    assert!(events.starts_with("cycle,time,name,requested,old,new,outcome,reason"));
+    assert!(
+        events.lines().any(|r| r.starts_with(&format!("{cycle},"))
+            && r.contains(",Kp4,260000,255168.2,260000,applied,")),
+        "{events}"
+    );
+}

@@ -97,6 +97,9 @@ const BASE: &[(&str, &str, &str)] = &[
     ("watchdog", "timeout_s", "0.05"),
     ("log", "flush_interval_s", "0.5"),
     ("log", "on_error", "\"stop\""),
+    ("control", "enabled", "true"),
+    ("control", "socket", "\"/run/hw_adapter/control.sock\""),
+    ("control", "max_per_cycle", "4"),
 ];
 
 /// The bad values tried: (section, key, value). Several per key where the
@@ -203,6 +206,10 @@ const BAD: &[(&str, &str, &str)] = &[
     ("log", "flush_interval_s", "5.0"),
     ("log", "flush_interval_s", "0.015"),
     ("log", "on_error", "\"ignore\""),
+    ("control", "enabled", "\"yes\""),
+    ("control", "socket", "\"\""),
+    ("control", "max_per_cycle", "0"),
+    ("control", "max_per_cycle", "64"),
 ];
 
 fn render(replace: Option<(&str, &str, &str)>) -> String {

@@ -1,6 +1,7 @@
 //! The loop does not allocate once running: 100 cycles on the robot backend
 //! (loopback NatNet and RDT, stand-in cards, a Rust controller double, CSV
-//! log on; and the real controller FMU out of process) are counted by a
+//! log on; the real controller FMU out of process, also while parameters
+//! change through the control socket) are counted by a
 //! global allocator that counts the loop thread only.
 
 mod common;
@@ -100,5 +101,115 @@ fn the_running_loop_does_not_allocate_with_the_controller_out_of_process() {
         window.allocations,
         Some(0),
         "allocations in 100 running cycles"
+    );
+}
+
+/// Opens a gate at cycle 30, inside the counted window, for the client.
+struct Gated {
+    window: Window,
+    gate: std::sync::Arc<std::sync::atomic::AtomicBool>,
+}
+
+impl CycleHook for Gated {
+    fn before_read(&mut self, cycle: u64, s: &mut Safety) {
+        self.window.before_read(cycle, s);
+        if cycle == 30 {
+            self.gate.store(true, std::sync::atomic::Ordering::Release);
+        }
+    }
+}
+
+/// The same with live parameter changes arriving through the control
+/// socket inside the counted window: the loop's side of the queues and of
+/// the SET_PARAMETER exchange allocates nothing, for an applied change and
+/// for one the FMU refuses.
+#[test]
+fn the_running_loop_does_not_allocate_while_parameters_change() {
+    use hw_adapter::live::{Client, ServerOptions};
+    use std::sync::atomic::{AtomicBool, Ordering};
+    use std::sync::Arc;
+
+    let fmu = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../dist/fmi2/AdmittanceController.fmu");
+    assert!(
+        fmu.exists(),
+        "{} is needed (run `cargo xtask dist`)",
+        fmu.display()
+    );
+    let _g = daq_lock();
+    let (_rig, cfg, mut backend) = loopback_robot(RigOptions::default());
+    let text = std::fs::read_to_string(&cfg.source).unwrap().replace(
+        "fmu = \"unused-by-these-tests.fmu\"",
+        &format!("fmu = \"{}\"\nstep_deadline_s = 0.05", fmu.display()),
+    );
+    let tag = free_udp_port();
+    let path = scratch(&format!("noalloc-live-{tag}.toml"));
+    std::fs::write(&path, text).unwrap();
+    let cfg = hw_adapter::config::Config::from_file(&path).unwrap();
+    let mut ctl = hw_adapter::isolation::Hosted::spawn(
+        &cfg,
+        std::path::Path::new(env!("CARGO_BIN_EXE_hw_adapter")),
+    )
+    .unwrap();
+    let socket = scratch(&format!("noalloc-live-{tag}.sock"));
+    let o = ServerOptions {
+        socket: socket.clone(),
+        events: None,
+        period_s: cfg.r#loop.period_s,
+        max_per_cycle: cfg.control.max_per_cycle,
+    };
+    let gate = Arc::new(AtomicBool::new(false));
+    let open = gate.clone();
+    let talker = std::thread::spawn(move || {
+        let until = std::time::Instant::now() + std::time::Duration::from_secs(10);
+        let mut c = loop {
+            match Client::connect(&socket) {
+                Ok(c) => break c,
+                Err(e) if std::time::Instant::now() > until => panic!("{e}"),
+                Err(_) => std::thread::sleep(std::time::Duration::from_millis(2)),
+            }
+        };
+        while !open.load(Ordering::Acquire) {
+            std::thread::sleep(std::time::Duration::from_millis(1));
+        }
+        ["Kp4=260000", "k_z=600", "selected_psi=false", "anti_chatter_dwell=0"]
+            .map(|a| c.set(a).unwrap())
+    });
+    let mut hook = Gated {
+        window: Window::default(),
+        gate,
+    };
+    let log = scratch(&format!("noalloc-live-{tag}.csv"));
+    let s = runner::run_live(
+        &cfg,
+        &mut backend,
+        &mut ctl,
+        &run_for(1.3),
+        Some(&log),
+        &mut hook,
+        Some(&o),
+    )
+    .unwrap();
+    let answers = talker.join().unwrap();
+    let changes = &s.parameter_changes;
+    assert!(s.faults.is_empty(), "{:?}", s.fault_details);
+    assert_eq!(changes.len(), 4, "{changes:?}");
+    for c in &changes[..3] {
+        assert_eq!(c.outcome, "applied", "{c:?}");
+    }
+    assert_eq!(changes[3].outcome, "refused", "{:?}", changes[3]);
+    for c in changes {
+        assert!(
+            c.cycle > 20 && c.cycle < 120,
+            "{} answered in cycle {}, outside the counted window",
+            c.name,
+            c.cycle
+        );
+    }
+    println!("{answers:?}");
+    assert_eq!(
+        hook.window.allocations,
+        Some(0),
+        "allocations in 100 running cycles with 4 parameter changes"
     );
 }

@@ -1,7 +1,8 @@
 //! `hw_adapter host-controller`: the child process that hosts the
 //! controller FMU. It opens the FMU from the same configuration file,
-//! reports its log columns, then answers one step request per cycle
-//! through the shared region until TERMINATE. It owns no card, sensor or
+//! reports its log columns, then answers one step request per cycle (and
+//! the live parameter changes before it) through the shared region until
+//! TERMINATE. It owns no card, sensor or
 //! file: whatever the FMU does here, the loop in the parent keeps the
 //! drives safe.
 
@@ -11,7 +12,7 @@ use std::sync::atomic::Ordering;
 
 use crate::backend::{Reading, SensorValue};
 use crate::config::{Config, ReferenceConfig};
-use crate::controller::Controller;
+use crate::controller::{Controller, SetResult};
 use crate::isolation::shm::{self, Shared};
 use crate::rt::clock;
 
@@ -113,10 +114,18 @@ pub fn serve(config: &Path, fd: RawFd) -> Result<(), String> {
             continue;
         }
         seen = seq;
-        expected = Some(clock::now_ns() + period_ns);
+        let arrived = clock::now_ns();
         let req = shared.read_request();
+        // A parameter change comes right before the cycle's step: spin for
+        // that at once; after a step the next request is a period away.
+        expected = Some(if req.kind == shm::KIND_SET_PARAMETER {
+            arrived
+        } else {
+            arrived + period_ns
+        });
         match req.kind {
             shm::KIND_STEP => step(&shared, &mut ctl, &req),
+            shm::KIND_SET_PARAMETER => set_parameter(&shared, &mut ctl, &req),
             shm::KIND_TERMINATE => {
                 ctl.terminate();
                 // SAFETY: the response block is ours until response_seq moves.
@@ -175,6 +184,37 @@ fn step(shared: &Shared, ctl: &mut Controller, req: &shm::Request) {
             }
             Err(e) => write_error(r, &e.to_string()),
         }
+    }
+}
+
+fn set_parameter(shared: &Shared, ctl: &mut Controller, req: &shm::Request) {
+    let result = ctl.set_parameter(req.vr, req.args[0]);
+    let r = shared.response();
+    // SAFETY: the response block is the host's to write until it publishes
+    // response_seq; every pointer is a field inside the mapping.
+    unsafe {
+        match result {
+            Ok(SetResult::Applied { old, new }) => {
+                std::ptr::addr_of_mut!((*r).value_old).write_volatile(old);
+                std::ptr::addr_of_mut!((*r).value_new).write_volatile(new);
+                std::ptr::addr_of_mut!((*r).error_len).write_volatile(0);
+                std::ptr::addr_of_mut!((*r).status).write_volatile(shm::STATUS_OK);
+            }
+            Ok(SetResult::Refused { old, reason }) => {
+                std::ptr::addr_of_mut!((*r).value_old).write_volatile(old);
+                std::ptr::addr_of_mut!((*r).value_new).write_volatile(old);
+                let n = shm::write_bytes(
+                    std::ptr::addr_of_mut!((*r).error).cast(),
+                    shm::MAX_ERROR,
+                    reason.to_string().as_bytes(),
+                );
+                std::ptr::addr_of_mut!((*r).error_len).write_volatile(n);
+                std::ptr::addr_of_mut!((*r).status).write_volatile(shm::STATUS_REFUSED);
+            }
+            Err(e) => write_error(r, &e.to_string()),
+        }
+        // The parameter columns of the log carry the value from now on.
+        write_log(r, ctl.log_values());
     }
 }
 

@@ -1,5 +1,6 @@
 //! Where the controller FMU runs, seen from the loop: `ControllerLink` is
-//! one control step with a deadline, implemented in-process by
+//! one control step with a deadline (and a live parameter change before
+//! it), implemented in-process by
 //! `Controller` (unsafe: the FMU shares the loop's thread) and out of
 //! process by `Hosted` (the FMU in `hw_adapter host-controller`, one
 //! shared-memory exchange per cycle, see `shm`).
@@ -12,7 +13,7 @@ pub use parent::{Hosted, HostedError};
 
 use crate::backend::Reading;
 use crate::config::ReferenceConfig;
-use crate::controller::Controller;
+use crate::controller::{Controller, SetResult};
 use crate::rt::stats::Histogram;
 use crate::safety::Fault;
 
@@ -29,6 +30,69 @@ pub enum StepOutcome {
     Unavailable,
     /// A stop signal arrived while waiting for it.
     Stopped(&'static str),
+}
+
+/// What the controller made of a live parameter change.
+// The refusal's text is carried inline so that the loop never allocates
+// for it (boxing it would).
+#[allow(clippy::large_enum_variant)]
+#[derive(Debug, Clone, PartialEq)]
+pub enum SetOutcome {
+    /// Applied: the value before and the value read back after.
+    Applied { old: f64, new: f64 },
+    /// The FMU refused the value and kept `old`; not a fault.
+    Refused { old: f64, reason: Reason },
+    /// The controller failed on it (crash, hang, fatal status): the fault
+    /// to latch, as for a failed step.
+    Failed(Fault),
+    /// It failed earlier and is no longer stepped.
+    Unavailable,
+    /// A stop signal arrived while waiting for it.
+    Stopped(&'static str),
+}
+
+/// A refusal's text in a fixed buffer, so that the loop can carry it to
+/// the control socket without allocating (longer texts are cut at a
+/// character boundary).
+#[derive(Clone, Copy, PartialEq, Eq)]
+pub struct Reason {
+    len: usize,
+    bytes: [u8; Reason::CAPACITY],
+}
+
+impl Reason {
+    pub const CAPACITY: usize = 480;
+
+    pub fn from_bytes(b: &[u8]) -> Reason {
+        let text = String::from_utf8_lossy(b);
+        Reason::new(&text)
+    }
+
+    pub fn new(text: &str) -> Reason {
+        let mut len = text.len().min(Reason::CAPACITY);
+        while !text.is_char_boundary(len) {
+            len -= 1;
+        }
+        let mut bytes = [0; Reason::CAPACITY];
+        bytes[..len].copy_from_slice(&text.as_bytes()[..len]);
+        Reason { len, bytes }
+    }
+
+    pub fn as_str(&self) -> &str {
+        std::str::from_utf8(&self.bytes[..self.len]).unwrap_or("")
+    }
+}
+
+impl std::fmt::Debug for Reason {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
+impl std::fmt::Display for Reason {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.as_str())
+    }
 }
 
 /// The exchange's cost, for the summary and the bench.
@@ -92,6 +156,15 @@ pub trait ControllerLink {
         deadline_ns: i64,
         stop: &dyn Fn() -> Option<&'static str>,
     ) -> StepOutcome;
+    /// Sets the parameter `vr` to `value` (Integer and Boolean as whole
+    /// numbers) between two steps, by `deadline_ns` like a step.
+    fn set_parameter(
+        &mut self,
+        vr: u32,
+        value: f64,
+        deadline_ns: i64,
+        stop: &dyn Fn() -> Option<&'static str>,
+    ) -> SetOutcome;
     /// q1_d..q4_d of the last successful step.
     fn joint_command(&self) -> Option<[f64; 4]>;
     /// The values of `log_columns` (NaN once the controller is gone).
@@ -123,6 +196,24 @@ impl ControllerLink for Controller {
         match Controller::step(self, t, h, reference, reading) {
             Ok(u) => StepOutcome::Volts(u),
             Err(e) => StepOutcome::Failed(Fault::Controller {
+                detail: e.to_string(),
+            }),
+        }
+    }
+    fn set_parameter(
+        &mut self,
+        vr: u32,
+        value: f64,
+        _deadline_ns: i64,
+        _stop: &dyn Fn() -> Option<&'static str>,
+    ) -> SetOutcome {
+        match Controller::set_parameter(self, vr, value) {
+            Ok(SetResult::Applied { old, new }) => SetOutcome::Applied { old, new },
+            Ok(SetResult::Refused { old, reason }) => SetOutcome::Refused {
+                old,
+                reason: Reason::new(&reason.to_string()),
+            },
+            Err(e) => SetOutcome::Failed(Fault::Controller {
                 detail: e.to_string(),
             }),
         }

@@ -16,7 +16,8 @@ use crate::backend::Reading;
 use crate::config::{Config, ReferenceConfig};
 use crate::isolation::shm::{self, Shared};
 use crate::isolation::{
-    pack_inputs, signal_name, ControllerLink, ExchangeSummary, ExchangeTiming, StepOutcome,
+    pack_inputs, signal_name, ControllerLink, ExchangeSummary, ExchangeTiming, Reason, SetOutcome,
+    StepOutcome,
 };
 use crate::rt::clock;
 use crate::safety::Fault;
@@ -54,6 +55,8 @@ pub struct Hosted {
     reaping: bool,
     shared: Shared,
     seq: u32,
+    /// A step has been answered (the first one gets a longer deadline).
+    stepped: bool,
     columns: Vec<String>,
     log_values: Vec<f64>,
     n_varying: usize,
@@ -114,6 +117,7 @@ impl Hosted {
             reaping: false,
             shared,
             seq: 0,
+            stepped: false,
             columns: Vec::new(),
             log_values: Vec::new(),
             n_varying: 0,
@@ -242,6 +246,91 @@ impl Hosted {
         self.kill();
         StepOutcome::Failed(f)
     }
+
+    fn fail_fault(&mut self, f: Fault) -> Fault {
+        self.kill();
+        f
+    }
+
+    /// Publishes `req` and waits for its answer until `deadline_ns`
+    /// (spinning first, then futex slices, looking at the stop signal and
+    /// the host between them). Ok: the round trip (ns), the answer is in
+    /// the response block. Err: what the cycle ends with (the host is
+    /// killed when it failed).
+    fn exchange(
+        &mut self,
+        req: &shm::Request,
+        deadline_ns: i64,
+        stop: &dyn Fn() -> Option<&'static str>,
+    ) -> Result<i64, StepOutcome> {
+        self.shared.write_request(req);
+        self.seq = self.seq.wrapping_add(1);
+        let seq = self.seq;
+        let sent = clock::now_ns();
+        // Until the first step is answered, the FMU's cold start is allowed for.
+        let deadline_ns = if self.stepped {
+            deadline_ns
+        } else {
+            deadline_ns.max(sent + FIRST_STEP_NS)
+        };
+        shm::publish(self.shared.request_seq(), seq);
+        let spin_until = sent + SPIN_NS;
+        loop {
+            let answered = self.shared.response_seq().load(Ordering::Acquire);
+            if answered == seq {
+                return Ok(clock::now_ns() - sent);
+            }
+            let now = clock::now_ns();
+            if now < spin_until && now < deadline_ns {
+                std::hint::spin_loop();
+                continue;
+            }
+            if let Some(sig) = stop() {
+                return Err(StepOutcome::Stopped(sig));
+            }
+            let exited = self
+                .child
+                .as_mut()
+                .and_then(|c| c.try_wait().ok().flatten());
+            if let Some(status) = exited {
+                self.child = None;
+                let f = describe(status);
+                return Err(self.fail(f));
+            }
+            if now >= deadline_ns {
+                return Err(self.fail(Fault::ControllerHung {
+                    deadline_ms: self.deadline_ms,
+                }));
+            }
+            shm::futex_wait(
+                self.shared.response_seq(),
+                answered,
+                Some((deadline_ns - now).min(SLICE_NS)),
+            );
+        }
+    }
+
+    /// Copies the answer's log values (the count must be the announced one).
+    fn read_log(&mut self) -> Result<(), Fault> {
+        let r = self.shared.response();
+        // SAFETY: called only once the answer is published (see `exchange`).
+        unsafe {
+            let n = std::ptr::addr_of!((*r).n_log).read_volatile() as usize;
+            if n != self.log_values.len() {
+                return Err(Fault::Controller {
+                    detail: format!(
+                        "the host answered {n} log values, {} were announced",
+                        self.log_values.len()
+                    ),
+                });
+            }
+            let log = std::ptr::addr_of!((*r).log).cast::<f64>();
+            for (i, v) in self.log_values.iter_mut().enumerate() {
+                *v = log.add(i).read_volatile();
+            }
+        }
+        Ok(())
+    }
 }
 
 impl ControllerLink for Hosted {
@@ -266,60 +355,15 @@ impl ControllerLink for Hosted {
             self.try_reap();
             return StepOutcome::Unavailable;
         }
-        let mut args = [0.0; 32];
-        args[..20].copy_from_slice(&pack_inputs(reference, reading));
-        self.shared.write_request(&shm::Request {
-            kind: shm::KIND_STEP,
-            _pad: 0,
-            t,
-            h,
-            args,
-        });
-        let first = self.seq == 0;
-        self.seq = self.seq.wrapping_add(1);
-        let seq = self.seq;
-        let sent = clock::now_ns();
-        let deadline_ns = if first {
-            deadline_ns.max(sent + FIRST_STEP_NS)
-        } else {
-            deadline_ns
+        let mut req = shm::Request::new(shm::KIND_STEP);
+        req.t = t;
+        req.h = h;
+        req.args[..20].copy_from_slice(&pack_inputs(reference, reading));
+        let round_trip = match self.exchange(&req, deadline_ns, stop) {
+            Ok(ns) => ns,
+            Err(outcome) => return outcome,
         };
-        shm::publish(self.shared.request_seq(), seq);
-        let spin_until = sent + SPIN_NS;
-        loop {
-            let answered = self.shared.response_seq().load(Ordering::Acquire);
-            if answered == seq {
-                break;
-            }
-            let now = clock::now_ns();
-            if now < spin_until && now < deadline_ns {
-                std::hint::spin_loop();
-                continue;
-            }
-            if let Some(sig) = stop() {
-                return StepOutcome::Stopped(sig);
-            }
-            let exited = self
-                .child
-                .as_mut()
-                .and_then(|c| c.try_wait().ok().flatten());
-            if let Some(status) = exited {
-                self.child = None;
-                let f = describe(status);
-                return self.fail(f);
-            }
-            if now >= deadline_ns {
-                return self.fail(Fault::ControllerHung {
-                    deadline_ms: self.deadline_ms,
-                });
-            }
-            shm::futex_wait(
-                self.shared.response_seq(),
-                answered,
-                Some((deadline_ns - now).min(SLICE_NS)),
-            );
-        }
-        let round_trip = clock::now_ns() - sent;
+        self.stepped = true;
         let r = self.shared.response();
         // SAFETY: the host published response_seq == seq after writing the
         // response and writes nothing until the next request.
@@ -333,18 +377,8 @@ impl ControllerLink for Hosted {
                 );
                 return self.fail(Fault::Controller { detail: text });
             }
-            let n = std::ptr::addr_of!((*r).n_log).read_volatile() as usize;
-            if n != self.log_values.len() {
-                return self.fail(Fault::Controller {
-                    detail: format!(
-                        "the host answered {n} log values, {} were announced",
-                        self.log_values.len()
-                    ),
-                });
-            }
-            let log = std::ptr::addr_of!((*r).log).cast::<f64>();
-            for (i, v) in self.log_values.iter_mut().enumerate() {
-                *v = log.add(i).read_volatile();
+            if let Err(f) = self.read_log() {
+                return self.fail(f);
             }
             let step_ns = std::ptr::addr_of!((*r).step_ns).read_volatile() as i64;
             self.timing.record(round_trip, step_ns);
@@ -361,6 +395,67 @@ impl ControllerLink for Hosted {
         }
     }
 
+    fn set_parameter(
+        &mut self,
+        vr: u32,
+        value: f64,
+        deadline_ns: i64,
+        stop: &dyn Fn() -> Option<&'static str>,
+    ) -> SetOutcome {
+        if !self.alive() {
+            self.try_reap();
+            return SetOutcome::Unavailable;
+        }
+        let mut req = shm::Request::new(shm::KIND_SET_PARAMETER);
+        req.vr = vr;
+        req.args[0] = value;
+        if let Err(outcome) = self.exchange(&req, deadline_ns, stop) {
+            return match outcome {
+                StepOutcome::Failed(f) => SetOutcome::Failed(f),
+                StepOutcome::Stopped(sig) => SetOutcome::Stopped(sig),
+                StepOutcome::Volts(_) | StepOutcome::Unavailable => SetOutcome::Unavailable,
+            };
+        }
+        let r = self.shared.response();
+        // SAFETY: as in `step`: the answer is complete and the host waits.
+        unsafe {
+            let status = std::ptr::addr_of!((*r).status).read_volatile();
+            let error = || {
+                let len = (std::ptr::addr_of!((*r).error_len).read_volatile() as usize)
+                    .min(shm::MAX_ERROR);
+                let mut bytes = [0u8; shm::MAX_ERROR];
+                let src = std::ptr::addr_of!((*r).error).cast::<u8>();
+                for (i, b) in bytes[..len].iter_mut().enumerate() {
+                    *b = src.add(i).read_volatile();
+                }
+                (bytes, len)
+            };
+            if status == shm::STATUS_ERROR {
+                let (bytes, len) = error();
+                let detail = String::from_utf8_lossy(&bytes[..len]).into_owned();
+                return SetOutcome::Failed(self.fail_fault(Fault::Controller { detail }));
+            }
+            if let Err(f) = self.read_log() {
+                return SetOutcome::Failed(self.fail_fault(f));
+            }
+            let old = std::ptr::addr_of!((*r).value_old).read_volatile();
+            let new = std::ptr::addr_of!((*r).value_new).read_volatile();
+            match status {
+                shm::STATUS_OK => SetOutcome::Applied { old, new },
+                shm::STATUS_REFUSED => {
+                    let (bytes, len) = error();
+                    SetOutcome::Refused {
+                        old,
+                        reason: Reason::from_bytes(&bytes[..len]),
+                    }
+                }
+                other => SetOutcome::Failed(self.fail_fault(Fault::Controller {
+                    detail: format!("the host answered status {other} to a parameter change"),
+                })),
+            }
+        }
+    }
+
     fn joint_command(&self) -> Option<[f64; 4]> {
         self.joint_command
     }
@@ -372,13 +467,8 @@ impl ControllerLink for Hosted {
     fn finish(&mut self) {
         if self.alive() {
             // Ask for fmi2Terminate; a host that does not answer in 100 ms is killed.
-            self.shared.write_request(&shm::Request {
-                kind: shm::KIND_TERMINATE,
-                _pad: 0,
-                t: 0.0,
-                h: 0.0,
-                args: [0.0; 32],
-            });
+            self.shared
+                .write_request(&shm::Request::new(shm::KIND_TERMINATE));
             self.seq = self.seq.wrapping_add(1);
             shm::publish(self.shared.request_seq(), self.seq);
             let until = clock::now_ns() + 100_000_000;

@@ -1,7 +1,7 @@
 //! The page the loop and the controller host share (a `memfd` mapped by
 //! both), and the futex calls on its sequence words.
 //!
-//! Protocol (version 1), strictly one request in flight:
+//! Protocol (version 2), strictly one request in flight:
 //!
 //! 1. setup: the parent writes `magic`/`version`, the host opens the FMU and
 //!    writes the log column names and the first log values into `setup` /
@@ -14,11 +14,19 @@
 //!    parent reads the response only once `response_seq == n` and never
 //!    writes `request` while a request is unanswered, so neither side reads
 //!    a block the other is writing (no torn reads, no locks);
-//! 3. TERMINATE ends the host (fmi2Terminate, exit 0).
+//! 3. SET_PARAMETER (version 2), between two STEPs of a cycle: `request.vr`
+//!    the parameter's value reference, `request.args[0]` the value
+//!    (Integer and Boolean as whole numbers); the host reads the value,
+//!    calls fmi2SetReal/Integer/Boolean (fmi3SetFloat64/Int32/Boolean),
+//!    reads it back and answers `value_old`, `value_new` and STATUS_OK,
+//!    or STATUS_REFUSED with the FMU's reason in `error` when the FMU
+//!    refused it and kept the old value (the instance goes on stepping),
+//!    or STATUS_ERROR when the controller failed (a fault, as for STEP);
+//! 4. TERMINATE ends the host (fmi2Terminate, exit 0).
 //!
-//! New request kinds (e.g. a SET_PARAMETER carrying a value reference and a
-//! value in `request.args`) are added by a new `kind` and a version bump;
-//! an old host answers an unknown kind with STATUS_ERROR.
+//! New request kinds are added by a new `kind` and a version bump (the
+//! host checks the version at open); a host answers an unknown kind with
+//! STATUS_ERROR.
 //!
 //! Every field is plain data (f64, u32, bytes) read with volatile copies, so
 //! whatever a broken host writes is at worst wrong numbers, which the loop
@@ -29,7 +37,7 @@ use std::ptr::NonNull;
 use std::sync::atomic::{AtomicU32, Ordering};
 
 pub const MAGIC: u64 = 0x4857_4144_5348_4d31; // "HWADSHM1"
-pub const VERSION: u32 = 1;
+pub const VERSION: u32 = 2;
 /// Most logged controller values (inputs, outputs, parameters).
 pub const MAX_LOG: usize = 2048;
 pub const MAX_NAMES: usize = 16 * 1024;
@@ -41,20 +49,39 @@ pub const HOST_FAILED: u32 = 2;
 
 pub const KIND_STEP: u32 = 1;
 pub const KIND_TERMINATE: u32 = 2;
+pub const KIND_SET_PARAMETER: u32 = 3;
 
 pub const STATUS_OK: u32 = 0;
+/// The controller failed: a fault.
 pub const STATUS_ERROR: u32 = 1;
+/// SET_PARAMETER only: the FMU refused the value and kept the old one.
+pub const STATUS_REFUSED: u32 = 2;
 
 /// Parent to host: one request.
 #[repr(C)]
 #[derive(Clone, Copy)]
 pub struct Request {
     pub kind: u32,
-    pub _pad: u32,
+    /// SET_PARAMETER: the parameter's value reference.
+    pub vr: u32,
     pub t: f64,
     pub h: f64,
     /// STEP: X_r, F_r, F_c, X_c, q_c (the controller's 20 inputs in order).
+    /// SET_PARAMETER: the value in `args[0]`.
     pub args: [f64; 32],
+}
+
+impl Request {
+    /// A request of `kind` with nothing else set.
+    pub fn new(kind: u32) -> Request {
+        Request {
+            kind,
+            vr: 0,
+            t: 0.0,
+            h: 0.0,
+            args: [0.0; 32],
+        }
+    }
 }
 
 /// Host to parent: one answer.
@@ -68,6 +95,9 @@ pub struct Response {
     pub q_d: [f64; 4],
     /// Time the host spent in set inputs, doStep and get outputs (ns).
     pub step_ns: u64,
+    /// SET_PARAMETER: the value before and after (read back from the FMU).
+    pub value_old: f64,
+    pub value_new: f64,
     pub n_log: u32,
     pub error_len: u32,
     pub log: [f64; MAX_LOG],

@@ -77,6 +77,8 @@ pub enum Fault {
     Simulation { detail: String },
     /// A sensor could not be set up (address, socket, no server).
     SensorSetup { detail: String },
+    /// The control socket for live parameter changes could not be set up.
+    ControlSocket { detail: String },
 }
 
 impl Fault {
@@ -110,6 +112,7 @@ impl Fault {
             Fault::Signal { .. } => "signal",
             Fault::Simulation { .. } => "simulation_error",
             Fault::SensorSetup { .. } => "sensor_setup",
+            Fault::ControlSocket { .. } => "control_socket",
         }
     }
 
@@ -188,7 +191,8 @@ impl fmt::Display for Fault {
             Fault::NonFinite { what } => write!(f, "{n}: {what} is not finite"),
             Fault::Controller { detail }
             | Fault::Simulation { detail }
-            | Fault::SensorSetup { detail } => {
+            | Fault::SensorSetup { detail }
+            | Fault::ControlSocket { detail } => {
                 write!(f, "{n}: {detail}")
             }
             Fault::ControllerCrashed { signal } => {
