@@ -274,7 +274,8 @@ pub fn run_live(
     };
     let mut server = match control {
         Some(o) => {
-            let current = live::parameter_values(&controller.log_columns(), controller.log_values());
+            let current =
+                live::parameter_values(&controller.log_columns(), controller.log_values());
             match ControlServer::start(o, current) {
                 Ok(s) => Some(s),
                 Err(e) => {

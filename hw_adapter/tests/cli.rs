@@ -288,10 +288,7 @@ fn set_changes_a_running_controller_through_its_control_socket() {
             .args(args)
             .output()
             .unwrap();
-        (
-            out.status.success(),
-            String::from_utf8(out.stdout).unwrap(),
-        )
+        (out.status.success(), String::from_utf8(out.stdout).unwrap())
     };
     let (ok, out) = set(&["Kp4=260000", "deadZone_Fz=1.5"]);
     assert!(ok, "{out}");
@@ -314,12 +311,19 @@ fn set_changes_a_running_controller_through_its_control_socket() {
     let (ok, out) = set(&["--list"]);
     assert!(ok, "{out}");
     assert!(
-        out.lines().any(|l| l == "tunable Kp4 Real [0, inf] value=260000"),
+        out.lines()
+            .any(|l| l == "tunable Kp4 Real [0, inf] value=260000"),
         "{out}"
     );
-    assert!(!out.contains("tunable R1 "), "structural parameters are not listed");
+    assert!(
+        !out.contains("tunable R1 "),
+        "structural parameters are not listed"
+    );
     let (ok, _) = set(&["Kp4"]);
-    assert!(!ok, "an assignment without a value is refused by the client");
+    assert!(
+        !ok,
+        "an assignment without a value is refused by the client"
+    );
 
     let status = run.wait().unwrap();
     let mut stderr = String::new();

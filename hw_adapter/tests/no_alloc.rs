@@ -172,8 +172,13 @@ fn the_running_loop_does_not_allocate_while_parameters_change() {
         while !open.load(Ordering::Acquire) {
             std::thread::sleep(std::time::Duration::from_millis(1));
         }
-        ["Kp4=260000", "k_z=600", "selected_psi=false", "anti_chatter_dwell=0"]
-            .map(|a| c.set(a).unwrap())
+        [
+            "Kp4=260000",
+            "k_z=600",
+            "selected_psi=false",
+            "anti_chatter_dwell=0",
+        ]
+        .map(|a| c.set(a).unwrap())
     });
     let mut hook = Gated {
         window: Window::default(),
