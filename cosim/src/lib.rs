@@ -20,5 +20,6 @@ pub mod system;
 pub use component::{AnyComponent, Component, ComponentError, ComponentModel, InProcessModel};
 pub use error::{CosimError, Result};
 pub use master::{simulate, Algorithm, Master, RunFailure, RunOptions, RunStats, RunSummary};
+pub use results::mat4::MatSink;
 pub use results::{Cell, CsvSink, Results, RowSink};
 pub use system::SystemSpec;

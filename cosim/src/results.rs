@@ -3,7 +3,10 @@
 //!
 //! Two sinks: [`Results`] keeps every row in memory (for callers that
 //! analyse a run), [`CsvSink`] writes each row as it comes through a fixed
-//! buffer, so a run's memory does not grow with its length.
+//! buffer, so a run's memory does not grow with its length; [`mat4::MatSink`]
+//! streams them as a Dymola MAT v4 result file.
+
+pub mod mat4;
 
 use std::io::Write;
 use std::path::Path;

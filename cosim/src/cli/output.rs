@@ -6,12 +6,23 @@
 //! set-up removes it and never touches an existing file of the same name.
 //! Once the run has started, what it wrote is renamed into place whether the
 //! run completed or not (a failed run keeps its rows).
+//!
+//! A file named `*.mat` gets a Dymola MAT v4 result instead of CSV; its
+//! header's row count is set when the file is moved into place.
 
 use std::fs::File;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use crate::CosimError;
+
+/// How the rows are written.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Format {
+    Csv,
+    /// Dymola's MAT v4 result file (`crate::results::mat4`).
+    Mat,
+}
 
 /// The results' destination, prepared before the run.
 pub enum Output {
@@ -54,7 +65,14 @@ impl Output {
             })?
             .to_string_lossy();
         let temp = target.with_file_name(format!(".{name}.{}.partial", std::process::id()));
-        let file = File::create(&temp).map_err(|e| file_err(target, e))?;
+        // Readable too: a MAT file's header is completed from its rows.
+        let file = File::options()
+            .read(true)
+            .write(true)
+            .create(true)
+            .truncate(true)
+            .open(&temp)
+            .map_err(|e| file_err(target, e))?;
         Ok(Output::File(PendingFile {
             target: target.to_path_buf(),
             temp,
@@ -78,6 +96,14 @@ impl Output {
         }
     }
 
+    /// CSV, or MAT for a file named `*.mat`.
+    pub fn format(&self) -> Format {
+        match self.target().and_then(|p| p.extension()) {
+            Some(e) if e.eq_ignore_ascii_case("mat") => Format::Mat,
+            _ => Format::Csv,
+        }
+    }
+
     /// How messages name it: the file's path, or "stdout".
     pub fn describe(&self) -> String {
         self.target()
@@ -97,18 +123,22 @@ impl Output {
 
     /// Moves the written file into place (nothing to do for stdout).
     pub fn persist(self) -> Result<(), CosimError> {
+        let format = self.format();
         match self {
             Output::Stdout => std::io::stdout()
                 .flush()
                 .map_err(|e| file_err(Path::new("<stdout>"), e)),
-            Output::File(p) => p.persist(),
+            Output::File(p) => p.persist(format),
         }
     }
 }
 
 impl PendingFile {
-    fn persist(mut self) -> Result<(), CosimError> {
-        let file = self.file.take().expect("persisted once");
+    fn persist(mut self, format: Format) -> Result<(), CosimError> {
+        let mut file = self.file.take().expect("persisted once");
+        if format == Format::Mat {
+            crate::results::mat4::seal(&mut file).map_err(|e| file_err(&self.temp, e))?;
+        }
         file.sync_all().map_err(|e| file_err(&self.temp, e))?;
         drop(file);
         std::fs::rename(&self.temp, &self.target).map_err(|e| file_err(&self.target, e))?;

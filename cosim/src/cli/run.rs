@@ -9,11 +9,11 @@ use std::path::PathBuf;
 use std::sync::Arc;
 
 use crate::input::InputTable;
-use crate::{Algorithm, CosimError, CsvSink, Master, RowSink, RunOptions, SystemSpec};
+use crate::{Algorithm, CosimError, CsvSink, Master, MatSink, RowSink, RunOptions, SystemSpec};
 use fmi_import::{InstanceOptions, LogLevel, StderrSink};
 
 use super::interrupt;
-use super::output::Output;
+use super::output::{Format, Output};
 use super::progress::Progress;
 
 #[derive(clap::Args)]
@@ -47,7 +47,8 @@ pub struct Args {
     /// CSV with `time` and input columns, applied to unconnected inputs.
     #[arg(long)]
     pub input: Option<PathBuf>,
-    /// Where to write the results CSV (default: stdout).
+    /// Where to write the results (default: stdout): CSV, or a Dymola MAT v4
+    /// result file for a name ending in `.mat`.
     #[arg(long)]
     pub output: Option<PathBuf>,
     /// Variables to record, comma separated (default: every output).
@@ -163,9 +164,14 @@ pub(crate) fn run_here(
 ) -> Result<(), Box<dyn Error>> {
     interrupt::install();
     let where_ = output.describe();
+    let format = output.format();
     let outcome = {
-        let mut sink = CsvSink::new(output.writer());
-        simulate(sys, opts, &mut sink, prog, &where_, &mut || {})
+        let w = output.writer();
+        let mut sink: Box<dyn Tally> = match format {
+            Format::Csv => Box::new(CsvSink::new(w)),
+            Format::Mat => Box::new(MatSink::new(std::io::BufWriter::with_capacity(1 << 18, w))),
+        };
+        simulate(sys, opts, &mut *sink, prog, &where_, &mut || {})
     };
     match outcome {
         Outcome::SetUp(error) => Err(error),
@@ -183,6 +189,15 @@ pub(crate) fn run_here(
 pub(crate) trait Tally: RowSink {
     fn rows(&self) -> u64;
     fn last_time(&self) -> Option<f64>;
+}
+
+impl<W: std::io::Write> Tally for MatSink<W> {
+    fn rows(&self) -> u64 {
+        MatSink::rows(self)
+    }
+    fn last_time(&self) -> Option<f64> {
+        MatSink::last_time(self)
+    }
 }
 
 impl<W: std::io::Write> Tally for CsvSink<W> {

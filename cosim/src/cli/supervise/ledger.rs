@@ -13,7 +13,8 @@
 //! buffer is emptied by storing `len = 0` before `base = written`, so a
 //! process stopped between any two of these stores leaves a state from
 //! which [`Ledger::unwritten`] returns exactly the bytes not yet written
-//! (never one twice).
+//! (never one twice). `committed` is the end of the last whole row (or of
+//! the header), so only whole rows are handed back, whatever the format.
 
 use std::io::{self, Write};
 use std::os::fd::RawFd;
@@ -45,6 +46,7 @@ struct Header {
     base: AtomicU64,
     len: AtomicU64,
     written: AtomicU64,
+    committed: AtomicU64,
 }
 
 /// A shared anonymous mapping: the header, then the buffer.
@@ -125,26 +127,34 @@ impl Ledger {
         h.rows.fetch_add(1, Ordering::AcqRel);
     }
 
+    /// Marks everything handed to the writer so far as whole rows.
+    fn commit(&self) {
+        let h = self.header();
+        let end = h.base.load(Ordering::Acquire) + h.len.load(Ordering::Acquire);
+        h.committed.store(end, Ordering::Release);
+    }
+
     /// The bytes the buffer holds that did not reach the output, up to the
-    /// end of the last whole line. Only for the supervisor, once the
-    /// process that wrote them has ended.
+    /// end of the last whole row. Only for the supervisor, once the process
+    /// that wrote them has ended.
     pub fn unwritten(&self) -> &[u8] {
         let h = self.header();
         let base = h.base.load(Ordering::Acquire);
-        let len = (h.len.load(Ordering::Acquire) as usize).min(BUFFER);
+        let len = h.len.load(Ordering::Acquire).min(BUFFER as u64);
         let written = h.written.load(Ordering::Acquire);
-        let Some(from) = written.checked_sub(base).map(|d| d as usize) else {
+        let committed = h.committed.load(Ordering::Acquire);
+        let (Some(from), Some(to)) = (written.checked_sub(base), committed.checked_sub(base))
+        else {
             return &[];
         };
-        if from >= len {
+        let to = to.min(len);
+        if from >= to {
             return &[];
         }
-        // SAFETY: `from < len <= BUFFER`: inside the buffer; the writer has
-        // ended (the caller's contract), so nothing changes these bytes.
-        let bytes = unsafe { std::slice::from_raw_parts(self.buffer().add(from), len - from) };
-        match bytes.iter().rposition(|&b| b == b'\n') {
-            Some(end) => &bytes[..=end],
-            None => &[],
+        // SAFETY: `from < to <= len <= BUFFER`: inside the buffer; the writer
+        // has ended (the caller's contract), so nothing changes these bytes.
+        unsafe {
+            std::slice::from_raw_parts(self.buffer().add(from as usize), (to - from) as usize)
         }
     }
 
@@ -261,11 +271,14 @@ impl<'a, S: RowSink> Ledgered<'a, S> {
 
 impl<S: RowSink> RowSink for Ledgered<'_, S> {
     fn begin(&mut self, columns: &[String]) -> io::Result<()> {
-        self.inner.begin(columns)
+        self.inner.begin(columns)?;
+        self.ledger.commit();
+        Ok(())
     }
 
     fn write_row(&mut self, time: f64, values: &[Cell]) -> io::Result<()> {
         self.inner.write_row(time, values)?;
+        self.ledger.commit();
         self.ledger.commit_row(time);
         Ok(())
     }
@@ -294,7 +307,7 @@ mod tests {
     }
 
     #[test]
-    fn bytes_not_yet_written_are_handed_back_whole_lines_only() {
+    fn bytes_not_yet_written_are_handed_back_whole_rows_only() {
         let (p, f) = temp_file("unwritten");
         let ledger = Ledger::new().unwrap();
         let mut w = ledger.writer(f.as_raw_fd());
@@ -304,6 +317,7 @@ mod tests {
         let n = BUFFER / line.len() + 100;
         for _ in 0..n {
             w.write_all(line).unwrap();
+            ledger.commit();
             expected.extend_from_slice(line);
         }
         w.write_all(b"0.002,half a ro").unwrap();
@@ -324,6 +338,7 @@ mod tests {
         let big = vec![b'7'; BUFFER + 10];
         w.write_all(&big).unwrap();
         w.write_all(b"\n").unwrap();
+        ledger.commit();
         w.flush().unwrap();
         assert!(ledger.unwritten().is_empty());
         let mut p2 = std::fs::read(&p).unwrap();

@@ -33,9 +33,9 @@ use std::panic::{catch_unwind, AssertUnwindSafe};
 
 use self::ledger::{write_fd, Ledger, Ledgered, Phase};
 use super::interrupt;
-use super::output::Output;
+use super::output::{Format, Output};
 use super::run::{simulate, Outcome, Tally};
-use crate::{CsvSink, RunOptions, SystemSpec};
+use crate::{CsvSink, MatSink, RunOptions, SystemSpec};
 
 /// Why a supervised run did not end as the simulation process reported.
 #[derive(Debug, thiserror::Error)]
@@ -147,7 +147,16 @@ pub fn run(
     }
     if pid == 0 {
         close(read_end);
-        child(sys, opts, &ledger, fd, write_end, prog, &where_);
+        child(
+            sys,
+            opts,
+            &ledger,
+            fd,
+            write_end,
+            prog,
+            &where_,
+            output.format(),
+        );
     }
     close(write_end);
     let (message, status, forwarded) = watch(pid, read_end);
@@ -175,6 +184,7 @@ fn close(fd: RawFd) {
 }
 
 /// The simulation process: never returns.
+#[allow(clippy::too_many_arguments)]
 fn child(
     sys: &SystemSpec,
     opts: RunOptions,
@@ -183,13 +193,19 @@ fn child(
     report_to: RawFd,
     prog: &str,
     where_: &str,
+    format: Format,
 ) -> ! {
     // Restarted system calls here: the FMUs' reads and writes should not
     // see EINTR because a signal was forwarded.
     interrupt::install_counting(true);
     let outcome = catch_unwind(AssertUnwindSafe(|| {
-        let mut sink = Ledgered::new(CsvSink::with_buffer(ledger.writer(fd), 0), ledger);
-        simulate(sys, opts, &mut sink, prog, where_, &mut || {
+        // Unbuffered sinks: the ledger's shared buffer is the only one.
+        let w = ledger.writer(fd);
+        let mut sink: Box<dyn Tally> = match format {
+            Format::Csv => Box::new(Ledgered::new(CsvSink::with_buffer(w, 0), ledger)),
+            Format::Mat => Box::new(Ledgered::new(MatSink::new(w), ledger)),
+        };
+        simulate(sys, opts, &mut *sink, prog, where_, &mut || {
             ledger.set_phase(Phase::Running)
         })
     }));
