@@ -55,10 +55,25 @@ fn drive(name: &str) -> &'static [(&'static str, f64)] {
     }
 }
 
+/// Tunable parameters changed between steps before the state is saved:
+/// (before step, name, value). A restored model must be rebuilt with the
+/// values in force, not the start values.
+fn retune(name: &str) -> &'static [(u32, &'static str, f64)] {
+    match name {
+        "AdmittanceController" => &[
+            (300, "m_x", 1.2),
+            (300, "c_psi", 0.8),
+            (450, "Kp1", 21000.0),
+        ],
+        _ => &[],
+    }
+}
+
 /// One FMU opened from dist/ with its driven inputs and its outputs.
 struct Case {
     fmu: Fmu,
     inputs: Vec<(u32, f64, f64)>,
+    tunables: Vec<(u32, u32, f64)>,
     reals: Vec<u32>,
     integers: Vec<u32>,
     booleans: Vec<u32>,
@@ -79,6 +94,10 @@ impl Case {
                 (v.value_reference, start, *amp)
             })
             .collect();
+        let tunables = retune(name)
+            .iter()
+            .map(|&(k, n, x)| (k, md.variable(n).unwrap().value_reference, x))
+            .collect();
         let outputs = |t: VarType| {
             md.variables
                 .iter()
@@ -92,6 +111,7 @@ impl Case {
             integers: outputs(VarType::Int32),
             booleans: outputs(VarType::Boolean),
             inputs,
+            tunables,
             fmu,
         }
     }
@@ -106,6 +126,9 @@ impl Case {
     /// Step `k` (inputs set, one step of H) and every output after it, as bits.
     fn step(&self, i: &mut fmi_import::Instance, k: u32) -> Vec<u64> {
         let t = f64::from(k) * H;
+        for &(_, vr, x) in self.tunables.iter().filter(|(at, _, _)| *at == k) {
+            i.set_real(&[vr], &[x]).unwrap();
+        }
         for (n, &(vr, start, amp)) in self.inputs.iter().enumerate() {
             let x = start + amp * (2.0 * t + n as f64).sin();
             i.set_real(&[vr], &[x]).unwrap();
