@@ -24,8 +24,10 @@ fn dist(standard: &str) -> PathBuf {
     p
 }
 
-/// Every output: Reals and Integers as f64, Booleans as 0/1.
-fn outputs(fmu: &Fmu, inst: &mut Instance) -> Vec<(String, f64)> {
+/// Every output by name: Reals and Integers as f64, Booleans as 0/1.
+type Outputs = Vec<(String, f64)>;
+
+fn outputs(fmu: &Fmu, inst: &mut Instance) -> Outputs {
     fmu.model_description
         .variables
         .iter()
@@ -54,7 +56,7 @@ fn outputs(fmu: &Fmu, inst: &mut Instance) -> Vec<(String, f64)> {
 /// Outputs after exitInitializationMode and after the first doStep, with
 /// the start inputs moved off the neutral pose (rotated X_c, a moment, an
 /// actuator 1 cm short) so every group of outputs has something to show.
-fn first_cycle(standard: &str) -> (Vec<(String, f64)>, Vec<(String, f64)>, i32) {
+fn first_cycle(standard: &str) -> (Outputs, Outputs, i32) {
     let fmu = Fmu::open(&dist(standard)).unwrap();
     let mut inst = fmu.instantiate("ctl", &InstanceOptions::default()).unwrap();
     inst.enter_initialization_mode(None, 0.0, None).unwrap();
