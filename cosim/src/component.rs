@@ -98,6 +98,32 @@ pub trait Component {
         })
     }
 
+    /// As [`Component::get_value`], into `out`, reusing what it holds
+    /// (a string's capacity) where the component can.
+    fn get_value_into(&mut self, var: &Variable, out: &mut Value) -> Result<(), ComponentError> {
+        *out = self.get_value(var)?;
+        Ok(())
+    }
+
+    /// Reads all `len` elements of an FMI 3 array variable as a
+    /// [`Value::Array`]; components without arrays refuse.
+    fn get_array(&mut self, var: &Variable, _len: usize) -> Result<Value, ComponentError> {
+        Err(self.value_error(var, var.var_type, None))
+    }
+
+    /// FMI 3 Configuration Mode, in which structural parameters are set;
+    /// components without structural parameters refuse.
+    fn enter_configuration_mode(&mut self) -> Result<(), ComponentError> {
+        Err(ComponentError::Value {
+            instance: self.name().to_string(),
+            variable: String::new(),
+            message: "has no configuration mode (no FMI 3 structural parameters)".into(),
+        })
+    }
+    fn exit_configuration_mode(&mut self) -> Result<(), ComponentError> {
+        self.enter_configuration_mode()
+    }
+
     /// Writes one variable; the value must fit its type (an integer into a
     /// Real, 0 or 1 into a Boolean are accepted, as `fmi_import` does).
     fn set_value(&mut self, var: &Variable, value: &Value) -> Result<(), ComponentError> {
@@ -240,6 +266,18 @@ impl Component for Instance {
     fn set_value(&mut self, var: &Variable, value: &Value) -> Result<(), ComponentError> {
         Ok(Instance::set_value(self, var, value)?)
     }
+    fn get_value_into(&mut self, var: &Variable, out: &mut Value) -> Result<(), ComponentError> {
+        Ok(Instance::get_value_into(self, var, out)?)
+    }
+    fn get_array(&mut self, var: &Variable, len: usize) -> Result<Value, ComponentError> {
+        Ok(Instance::get_array(self, var, len)?)
+    }
+    fn enter_configuration_mode(&mut self) -> Result<(), ComponentError> {
+        Ok(Instance::enter_configuration_mode(self)?)
+    }
+    fn exit_configuration_mode(&mut self) -> Result<(), ComponentError> {
+        Ok(Instance::exit_configuration_mode(self)?)
+    }
 }
 
 /// An instance of either kind, as the master holds it. A loaded FMU is
@@ -332,6 +370,18 @@ impl Component for AnyComponent {
     }
     fn set_value(&mut self, var: &Variable, value: &Value) -> Result<(), ComponentError> {
         delegate!(self, c => Component::set_value(c, var, value))
+    }
+    fn get_value_into(&mut self, var: &Variable, out: &mut Value) -> Result<(), ComponentError> {
+        delegate!(self, c => Component::get_value_into(c, var, out))
+    }
+    fn get_array(&mut self, var: &Variable, len: usize) -> Result<Value, ComponentError> {
+        delegate!(self, c => Component::get_array(c, var, len))
+    }
+    fn enter_configuration_mode(&mut self) -> Result<(), ComponentError> {
+        delegate!(self, c => Component::enter_configuration_mode(c))
+    }
+    fn exit_configuration_mode(&mut self) -> Result<(), ComponentError> {
+        delegate!(self, c => Component::exit_configuration_mode(c))
     }
 }
 

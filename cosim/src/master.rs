@@ -5,7 +5,10 @@
 //! is resolved once into per-component arrays of value references, signal
 //! slots, factors and offsets, and values are exchanged with one get and one
 //! set call per component and type. Nothing is allocated per step for
-//! Float64, Int32 and Boolean signals (other types go through [`Value`]).
+//! Float64, Int32 and Boolean signals, scalars or FMI 3 arrays (an array
+//! takes one slot per element and one value reference in its lane). Other
+//! types go through [`Value`], exactly: Float32 as f32, integers of every
+//! width as i64/u64, strings and binaries as such.
 
 use std::time::{Duration, Instant};
 
@@ -173,6 +176,15 @@ struct Signals {
 }
 
 impl Signals {
+    /// `len` consecutive slots (an array's elements); the first is returned.
+    fn alloc_n(&mut self, kind: Kind, len: usize) -> Slot {
+        let first = self.alloc(kind);
+        for _ in 1..len {
+            self.alloc(kind);
+        }
+        first
+    }
+
     fn alloc(&mut self, kind: Kind) -> Slot {
         let index = match kind {
             Kind::Real => {
@@ -203,10 +215,25 @@ impl Signals {
             Kind::Bool => Cell::Bool(self.boolean[s.index]),
             Kind::Other => match &self.other[s.index] {
                 Value::Real(x) => Cell::Real(*x),
+                Value::Float32(x) => Cell::Float32(*x),
                 Value::Integer(i) => Cell::Int(*i),
+                Value::UInt(u) => Cell::UInt(*u),
                 Value::Boolean(b) => Cell::Bool(*b),
-                Value::String(_) => Cell::Real(f64::NAN),
+                Value::String(t) => Cell::String(t.clone()),
+                Value::Binary(b) => Cell::Binary(b.clone()),
+                // Slots hold elements: an array is spread over its slots.
+                Value::Array(_) => Cell::Real(f64::NAN),
             },
+        }
+    }
+
+    /// Slot `s` into `cell`, reusing a string's or binary's buffer the
+    /// cell already has (recording allocates nothing per row).
+    fn cell_into(&self, s: Slot, cell: &mut Cell) {
+        match (s.kind, &self.other.get(s.index), &mut *cell) {
+            (Kind::Other, Some(Value::String(t)), Cell::String(c)) => c.clone_from(t),
+            (Kind::Other, Some(Value::Binary(b)), Cell::Binary(c)) => c.clone_from(b),
+            _ => *cell = self.cell(s),
         }
     }
 
@@ -284,16 +311,18 @@ struct Comp {
     out_real: Lane<f64>,
     out_int: Lane<i32>,
     out_bool: Lane<bool>,
-    out_other: Vec<(fmi_import::Variable, usize)>,
+    /// Outputs read through [`Value`]: (variable, first slot, elements).
+    out_other: Vec<(fmi_import::Variable, usize, usize)>,
     in_real: Lane<f64>,
     in_factor: Vec<f64>,
     in_offset: Vec<f64>,
     in_int: Lane<i32>,
     in_bool: Lane<bool>,
-    /// Inputs fed through [`Value`]: (variable, source slot, factor, offset).
-    in_other: Vec<(fmi_import::Variable, Slot, f64, f64)>,
-    /// Published variables as (variable index, slot), for diagnostics.
-    published: Vec<(usize, Slot)>,
+    /// Inputs fed through [`Value`]: (variable, first source slot,
+    /// elements, factor, offset).
+    in_other: Vec<(fmi_import::Variable, Slot, usize, f64, f64)>,
+    /// Published variables as (variable index, first slot, slots), for diagnostics.
+    published: Vec<(usize, Slot, usize)>,
 }
 
 impl Comp {
@@ -313,8 +342,16 @@ impl Comp {
         self.out_bool
             .publish(&mut sig.boolean, |vrs, buf| inst.get_boolean(vrs, buf))
             .map_err(&e)?;
-        for (var, s) in &self.out_other {
-            sig.other[*s] = self.inst.get_value(var).map_err(&e)?;
+        for (var, s, len) in &self.out_other {
+            if !var.is_array {
+                self.inst
+                    .get_value_into(var, &mut sig.other[*s])
+                    .map_err(&e)?;
+            } else if let Value::Array(items) = self.inst.get_array(var, *len).map_err(&e)? {
+                for (slot, v) in sig.other[*s..*s + *len].iter_mut().zip(items) {
+                    *slot = v;
+                }
+            }
         }
         Ok(())
     }
@@ -336,10 +373,22 @@ impl Comp {
         self.in_bool
             .apply(&sig.boolean, |_, x| x, |vrs, v| inst.set_boolean(vrs, v))
             .map_err(&e)?;
-        for (var, slot, factor, offset) in &self.in_other {
-            let v = match sig.value(*slot) {
-                Value::Real(x) => Value::Real(x * factor + offset),
-                other => other,
+        for (var, slot, len, factor, offset) in &self.in_other {
+            let element = |k: usize| {
+                let s = Slot {
+                    kind: slot.kind,
+                    index: slot.index + k,
+                };
+                match sig.value(s) {
+                    Value::Real(x) => Value::Real(x * factor + offset),
+                    Value::Float32(x) => Value::Float32((f64::from(x) * factor + offset) as f32),
+                    other => other,
+                }
+            };
+            let v = if !var.is_array {
+                element(0)
+            } else {
+                Value::Array((0..*len).map(element).collect())
             };
             self.inst.set_value(var, &v).map_err(&e)?;
         }
@@ -479,14 +528,15 @@ pub struct Master {
     row: Vec<Cell>,
     columns: Vec<String>,
     opts: RunOptions,
-    /// (input table column, component, variable)
+    /// (input of the table, component, variable)
     csv_inputs: Vec<(usize, usize, fmi_import::Variable)>,
     base_ticks: u64,
     names: Vec<Vec<String>>,
     /// Outputs left out of the default recording (arrays, strings, ...).
     unrecorded: Vec<String>,
-    /// The signal slot of each published variable, by (component, variable).
-    slot_of: Vec<Vec<Option<Slot>>>,
+    /// The first signal slot and the element count of each published
+    /// variable, by (component, variable).
+    slot_of: Vec<Vec<Option<(Slot, usize)>>>,
     /// Base ticks taken.
     tick: u64,
     /// The current communication point.
@@ -567,6 +617,42 @@ impl Master {
             }
         }
 
+        // Array extents, from the structural parameters' values as bound
+        // (or their start values); sizes are fixed for the run.
+        let mut shapes: Vec<Vec<Option<Vec<usize>>>> = sys
+            .components
+            .iter()
+            .map(|c| vec![None; c.variables().len()])
+            .collect();
+        let mut shape_of = |ci: usize, vi: usize| -> Result<Vec<usize>> {
+            if let Some(s) = &shapes[ci][vi] {
+                return Ok(s.clone());
+            }
+            let s = sys.shape(ci, vi)?;
+            shapes[ci][vi] = Some(s.clone());
+            Ok(s)
+        };
+        for (ci, c) in sys.components.iter().enumerate() {
+            for (vi, value, origin) in &c.parameters {
+                let var = &c.variables()[*vi];
+                if var.is_array {
+                    let shape = shape_of(ci, *vi)?;
+                    let count: usize = shape.iter().product();
+                    if value.len() != count {
+                        return Err(CosimError::Variable {
+                            component: c.name.clone(),
+                            variable: var.name.clone(),
+                            message: format!(
+                                "has shape {} ({count} elements), the value ({origin}) has {}",
+                                fmi_import::value::shape_text(&shape),
+                                value.len()
+                            ),
+                        });
+                    }
+                }
+            }
+        }
+
         let mut sig = Signals::default();
         let mut comps = Vec::with_capacity(sys.components.len());
         let mut names = Vec::new();
@@ -600,89 +686,102 @@ impl Master {
                 in_other: Vec::new(),
                 published: Vec::new(),
             };
-            for (vi, value, origin) in &c.parameters {
-                let var = &c.variables()[*vi];
-                comp.inst
-                    .set_value(var, value)
-                    .map_err(|source| CosimError::Variable {
-                        component: c.name.clone(),
-                        variable: var.name.clone(),
-                        message: format!("setting {value} ({origin}) failed: {source}"),
-                    })?;
-            }
+            apply_parameters(c, &mut comp)?;
             names.push(c.variables().iter().map(|v| v.name.clone()).collect());
             comps.push(comp);
         }
 
-        // Published variables: every connected output and every recorded variable.
-        let mut slot_of: Vec<Vec<Option<Slot>>> = sys
+        // Published variables: every connected output and every recorded
+        // variable, each with its first slot and element count.
+        let mut slot_of: Vec<Vec<Option<(Slot, usize)>>> = sys
             .components
             .iter()
             .map(|c| vec![None; c.variables().len()])
             .collect();
-        let mut publish =
-            |ci: usize, vi: usize, comps: &mut Vec<Comp>, sig: &mut Signals| -> Slot {
-                if let Some(s) = slot_of[ci][vi] {
-                    return s;
+        let mut publish = |ci: usize,
+                           vi: usize,
+                           comps: &mut Vec<Comp>,
+                           sig: &mut Signals,
+                           shape_of: &mut dyn FnMut(usize, usize) -> Result<Vec<usize>>|
+         -> Result<(Slot, usize)> {
+            if let Some(s) = slot_of[ci][vi] {
+                return Ok(s);
+            }
+            let var = &sys.components[ci].variables()[vi];
+            let n: usize = shape_of(ci, vi)?.iter().product();
+            let kind = kind_of(var.var_type, sys.components[ci].model.version());
+            let s = sig.alloc_n(kind, n);
+            let comp = &mut comps[ci];
+            let slots = s.index..s.index + n;
+            match kind {
+                _ if n == 0 => {}
+                Kind::Real => {
+                    comp.out_real.vrs.push(var.value_reference);
+                    comp.out_real.slots.extend(slots);
+                    comp.out_real.buf.resize(comp.out_real.slots.len(), 0.0);
                 }
-                let var = &sys.components[ci].variables()[vi];
-                let kind = kind_of(var.var_type, sys.components[ci].model.version());
-                let s = sig.alloc(kind);
-                let comp = &mut comps[ci];
-                match kind {
-                    Kind::Real => {
-                        comp.out_real.vrs.push(var.value_reference);
-                        comp.out_real.slots.push(s.index);
-                        comp.out_real.buf.push(0.0);
-                    }
-                    Kind::Int => {
-                        comp.out_int.vrs.push(var.value_reference);
-                        comp.out_int.slots.push(s.index);
-                        comp.out_int.buf.push(0);
-                    }
-                    Kind::Bool => {
-                        comp.out_bool.vrs.push(var.value_reference);
-                        comp.out_bool.slots.push(s.index);
-                        comp.out_bool.buf.push(false);
-                    }
-                    Kind::Other => comp.out_other.push((var.clone(), s.index)),
+                Kind::Int => {
+                    comp.out_int.vrs.push(var.value_reference);
+                    comp.out_int.slots.extend(slots);
+                    comp.out_int.buf.resize(comp.out_int.slots.len(), 0);
                 }
-                comp.published.push((vi, s));
-                slot_of[ci][vi] = Some(s);
-                s
-            };
+                Kind::Bool => {
+                    comp.out_bool.vrs.push(var.value_reference);
+                    comp.out_bool.slots.extend(slots);
+                    comp.out_bool.buf.resize(comp.out_bool.slots.len(), false);
+                }
+                Kind::Other => comp.out_other.push((var.clone(), s.index, n)),
+            }
+            comp.published.push((vi, s, n));
+            slot_of[ci][vi] = Some((s, n));
+            Ok((s, n))
+        };
         for c in &sys.connections {
-            let src = publish(c.from.0, c.from.1, &mut comps, &mut sig);
+            let (src, n) = publish(c.from.0, c.from.1, &mut comps, &mut sig, &mut shape_of)?;
             let dvar = &sys.components[c.to.0].variables()[c.to.1];
+            let dn: usize = shape_of(c.to.0, c.to.1)?.iter().product();
+            let svar = &sys.components[c.from.0].variables()[c.from.1];
+            if dn != n || dvar.is_array != svar.is_array {
+                return Err(CosimError::Variable {
+                    component: sys.components[c.to.0].name.clone(),
+                    variable: dvar.name.clone(),
+                    message: format!(
+                        "has {} but its source {} has {}",
+                        elements_text(dvar.is_array, dn),
+                        sys.column_name(c.from.0, c.from.1),
+                        elements_text(svar.is_array, n)
+                    ),
+                });
+            }
             let dkind = kind_of(dvar.var_type, sys.components[c.to.0].model.version());
             let comp = &mut comps[c.to.0];
+            let slots = src.index..src.index + n;
             match (src.kind, dkind) {
+                _ if n == 0 => {}
                 (Kind::Real, Kind::Real) => {
                     comp.in_real.vrs.push(dvar.value_reference);
-                    comp.in_real.slots.push(src.index);
-                    comp.in_real.buf.push(0.0);
-                    comp.in_factor.push(c.factor);
-                    comp.in_offset.push(c.offset);
+                    comp.in_real.slots.extend(slots);
+                    comp.in_real.buf.resize(comp.in_real.slots.len(), 0.0);
+                    comp.in_factor.resize(comp.in_real.slots.len(), c.factor);
+                    comp.in_offset.resize(comp.in_real.slots.len(), c.offset);
                 }
                 (Kind::Int, Kind::Int) => {
                     comp.in_int.vrs.push(dvar.value_reference);
-                    comp.in_int.slots.push(src.index);
-                    comp.in_int.buf.push(0);
+                    comp.in_int.slots.extend(slots);
+                    comp.in_int.buf.resize(comp.in_int.slots.len(), 0);
                 }
                 (Kind::Bool, Kind::Bool) => {
                     comp.in_bool.vrs.push(dvar.value_reference);
-                    comp.in_bool.slots.push(src.index);
-                    comp.in_bool.buf.push(false);
+                    comp.in_bool.slots.extend(slots);
+                    comp.in_bool.buf.resize(comp.in_bool.slots.len(), false);
                 }
-                _ => comp.in_other.push((dvar.clone(), src, c.factor, c.offset)),
+                _ => comp
+                    .in_other
+                    .push((dvar.clone(), src, n, c.factor, c.offset)),
             }
         }
-        let recordable = |v: &fmi_import::Variable| {
-            !v.is_array
-                && (v.var_type.is_real()
-                    || v.var_type.is_integer()
-                    || v.var_type == VarType::Boolean)
-        };
+        // Every type is recorded but Clocks.
+        let recordable = |v: &fmi_import::Variable| v.var_type != VarType::Clock;
         let mut unrecorded = Vec::new();
         let recorded: Vec<(usize, usize)> = match &opts.outputs {
             Some(list) => list.clone(),
@@ -711,41 +810,29 @@ impl Master {
         let mut columns = Vec::new();
         for &(ci, vi) in &recorded {
             let var = &sys.components[ci].variables()[vi];
-            if !(var.var_type.is_real()
-                || var.var_type.is_integer()
-                || var.var_type == VarType::Boolean)
-                || var.is_array
-            {
+            if var.var_type == VarType::Clock {
                 return Err(CosimError::Variable {
                     component: sys.components[ci].name.clone(),
                     variable: var.name.clone(),
-                    message: if var.is_array {
-                        format!(
-                            "is a {}; arrays are not recorded (scalars only)",
-                            crate::system::shape_text(var)
-                        )
-                    } else if var.var_type == VarType::Clock {
-                        "is a Clock; clocked (FMI 3 scheduled and event) co-simulation is not supported"
-                            .to_string()
-                    } else {
-                        format!(
-                            "{:?} variables cannot be recorded (numbers and booleans only)",
-                            var.var_type
-                        )
-                    },
+                    message: "is a Clock; clocked (FMI 3 scheduled and event) co-simulation is not supported"
+                        .to_string(),
                 });
             }
-            record.push(publish(ci, vi, &mut comps, &mut sig));
-            columns.push(sys.column_name(ci, vi));
+            let shape = shape_of(ci, vi)?;
+            let (first, n) = publish(ci, vi, &mut comps, &mut sig, &mut shape_of)?;
+            for k in 0..n {
+                record.push(Slot {
+                    kind: first.kind,
+                    index: first.index + k,
+                });
+            }
+            columns.extend(sys.element_names(ci, vi, &shape));
         }
         let mut csv_inputs = Vec::new();
         if let Some(table) = &opts.input {
-            for (j, col) in table.columns.iter().enumerate() {
-                csv_inputs.push((
-                    j,
-                    col.component,
-                    sys.components[col.component].variables()[col.variable].clone(),
-                ));
+            for (k, input) in table.inputs.iter().enumerate() {
+                let var = &sys.components[input.component].variables()[input.variable];
+                csv_inputs.push((k, input.component, var.clone()));
             }
         }
         let order = match opts.algorithm {
@@ -790,7 +877,7 @@ impl Master {
     #[inline]
     fn record_row<S: RowSink + ?Sized>(&mut self, sink: &mut S, t: f64) -> Result<()> {
         for (cell, s) in self.row.iter_mut().zip(&self.record) {
-            *cell = self.sig.cell(*s);
+            self.sig.cell_into(*s, cell);
         }
         sink.write_row(t, &self.row)
             .map_err(|source| CosimError::Write { time: t, source })
@@ -817,7 +904,7 @@ impl Master {
                     continue;
                 }
             }
-            let v = table.value_at(*j, t);
+            let v = table.input_value_at(*j, t, var.is_array);
             comp.inst
                 .set_value(var, &v)
                 .map_err(|source| CosimError::Step {
@@ -914,8 +1001,8 @@ impl Master {
 
     fn slot_name(&self, s: Slot) -> String {
         for c in &self.comps {
-            for (vi, slot) in &c.published {
-                if *slot == s {
+            for (vi, slot, n) in &c.published {
+                if slot.kind == s.kind && (slot.index..slot.index + n).contains(&s.index) {
                     return format!("{}.{}", c.name, self.names_of(c)[*vi]);
                 }
             }
@@ -1152,10 +1239,28 @@ impl Master {
     /// The published value of `variable` (an index into the component's
     /// variables) of component `component` at the current point: every
     /// connected output and every recorded variable is published; `None`
-    /// for others.
+    /// for others. An array's elements are read with [`Master::elements`].
     pub fn value(&self, component: usize, variable: usize) -> Option<Cell> {
-        let s = (*self.slot_of.get(component)?.get(variable)?)?;
-        Some(self.sig.cell(s))
+        match (*self.slot_of.get(component)?.get(variable)?)? {
+            (s, 1) => Some(self.sig.cell(s)),
+            _ => None,
+        }
+    }
+
+    /// The published elements of an array `variable` of `component` at the
+    /// current point (row-major; one for a scalar), as [`Master::value`].
+    pub fn elements(&self, component: usize, variable: usize) -> Option<Vec<Cell>> {
+        let (first, n) = (*self.slot_of.get(component)?.get(variable)?)?;
+        Some(
+            (0..n)
+                .map(|k| {
+                    self.sig.cell(Slot {
+                        kind: first.kind,
+                        index: first.index + k,
+                    })
+                })
+                .collect(),
+        )
     }
 
     /// The instance of component `component`, for inputs no connection
@@ -1196,6 +1301,61 @@ impl Master {
 impl Drop for Master {
     fn drop(&mut self) {
         self.terminate();
+    }
+}
+
+/// Applies a component's bound values (SSP parameter bindings, `--set`)
+/// to its new instance: FMI 3 structural parameters first, in
+/// configuration mode (the only mode in which the standard lets them
+/// change), then the rest.
+fn apply_parameters(c: &crate::system::ComponentSpec, comp: &mut Comp) -> Result<()> {
+    let failed =
+        |var: &fmi_import::Variable, value: &Value, origin: &str, source: ComponentError| {
+            CosimError::Variable {
+                component: c.name.clone(),
+                variable: var.name.clone(),
+                message: format!("setting {value} ({origin}) failed: {source}"),
+            }
+        };
+    let structural =
+        |vi: usize| c.variables()[vi].causality == fmi_import::Causality::StructuralParameter;
+    let first = c.parameters.iter().find(|(vi, _, _)| structural(*vi));
+    if let Some((vi, value, origin)) = first {
+        let var = &c.variables()[*vi];
+        comp.inst.enter_configuration_mode().map_err(|source| CosimError::Variable {
+            component: c.name.clone(),
+            variable: var.name.clone(),
+            message: format!(
+                "is a structural parameter, set ({origin}) to {value} in configuration mode, which the FMU refused: {source}"
+            ),
+        })?;
+        for (vi, value, origin) in c.parameters.iter().filter(|(vi, _, _)| structural(*vi)) {
+            let var = &c.variables()[*vi];
+            comp.inst
+                .set_value(var, value)
+                .map_err(|e| failed(var, value, origin, e))?;
+        }
+        comp.inst.exit_configuration_mode().map_err(|source| CosimError::Variable {
+            component: c.name.clone(),
+            variable: var.name.clone(),
+            message: format!("leaving configuration mode after setting the structural parameters failed: {source}"),
+        })?;
+    }
+    for (vi, value, origin) in c.parameters.iter().filter(|(vi, _, _)| !structural(*vi)) {
+        let var = &c.variables()[*vi];
+        comp.inst
+            .set_value(var, value)
+            .map_err(|e| failed(var, value, origin, e))?;
+    }
+    Ok(())
+}
+
+/// "a scalar" or "an array of n elements", for shape mismatches.
+fn elements_text(is_array: bool, n: usize) -> String {
+    if is_array {
+        format!("an array of {n} elements")
+    } else {
+        "a scalar".to_string()
     }
 }
 

@@ -14,37 +14,52 @@ use std::path::Path;
 use crate::error::{CosimError, Result};
 
 /// One recorded value, in its variable's own type: integers stay integers
-/// (FMI 3 Int64/UInt64 exactly), booleans are written as 0/1.
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// (FMI 3 Int64/UInt64 exactly), Float32 keeps its f32 (written in the
+/// shortest form that reads back to it), booleans are written as 0/1,
+/// strings quoted as CSV fields, binaries as hex.
+#[derive(Debug, Clone, PartialEq)]
 pub enum Cell {
     Real(f64),
+    Float32(f32),
     Int(i64),
     UInt(u64),
     Bool(bool),
+    String(String),
+    Binary(Vec<u8>),
 }
 
 impl Cell {
-    /// The value as f64 (booleans 0/1; integers beyond 2^53 rounded).
-    pub fn as_f64(self) -> f64 {
-        match self {
+    /// The value as f64 (booleans 0/1; integers beyond 2^53 rounded;
+    /// strings and binaries NaN).
+    pub fn as_f64(&self) -> f64 {
+        match *self {
             Cell::Real(x) => x,
+            Cell::Float32(x) => f64::from(x),
             Cell::Int(i) => i as f64,
             Cell::UInt(u) => u as f64,
             Cell::Bool(b) => f64::from(u8::from(b)),
+            Cell::String(_) | Cell::Binary(_) => f64::NAN,
         }
     }
 
-    fn push_to(self, buf: &mut String) {
+    fn push_to(&self, buf: &mut String) {
         use std::fmt::Write as _;
         match self {
-            Cell::Real(x) => push_number(buf, x),
+            Cell::Real(x) => push_number(buf, *x),
+            Cell::Float32(x) => push_number32(buf, *x),
             Cell::Int(i) => {
                 let _ = write!(buf, "{i}");
             }
             Cell::UInt(u) => {
                 let _ = write!(buf, "{u}");
             }
-            Cell::Bool(b) => buf.push(if b { '1' } else { '0' }),
+            Cell::Bool(b) => buf.push(if *b { '1' } else { '0' }),
+            Cell::String(s) => push_quoted(buf, s),
+            Cell::Binary(b) => {
+                for byte in b {
+                    let _ = write!(buf, "{byte:02x}");
+                }
+            }
         }
     }
 }
@@ -232,9 +247,35 @@ fn write_header(w: &mut impl Write, columns: &[String]) -> std::io::Result<()> {
 
 fn csv_field(s: &str) -> String {
     if s.contains([',', '"', '\n', '\r']) {
-        format!("\"{}\"", s.replace('"', "\"\""))
+        let mut out = String::with_capacity(s.len() + 2);
+        push_quoted(&mut out, s);
+        out
     } else {
         s.to_string()
+    }
+}
+
+/// `s` as a quoted CSV field (RFC 4180: inner quotes doubled), whatever it holds.
+fn push_quoted(buf: &mut String, s: &str) {
+    buf.push('"');
+    for c in s.chars() {
+        if c == '"' {
+            buf.push('"');
+        }
+        buf.push(c);
+    }
+    buf.push('"');
+}
+
+/// Shortest text that reads back to the same f32 (so 0.1f32 is `0.1`, not
+/// its f64 expansion); exponent form as [`push_number`].
+pub fn push_number32(buf: &mut String, v: f32) {
+    use std::fmt::Write as _;
+    let a = v.abs();
+    if v == 0.0 || (1e-5..1e16).contains(&a) || !v.is_finite() {
+        let _ = write!(buf, "{v}");
+    } else {
+        let _ = write!(buf, "{v:e}");
     }
 }
 
@@ -274,6 +315,26 @@ mod tests {
             .map(|l| l.split(',').nth(1).unwrap().parse().unwrap())
             .collect();
         assert_eq!(parsed, vec![0.1 + 0.2, 1e-300, -3.0e20]);
+    }
+
+    #[test]
+    fn the_csv_sink_writes_every_type_in_its_own_form() {
+        let mut s = CsvSink::new(Vec::new());
+        s.begin(&["f".into(), "s".into(), "b".into(), "e".into()])
+            .unwrap();
+        s.write_row(
+            0.0,
+            &[
+                Cell::Float32(0.1),
+                Cell::String("a,\"b\"\nc".into()),
+                Cell::Binary(vec![0x00, 0xfe, 0x1a]),
+                Cell::String(String::new()),
+            ],
+        )
+        .unwrap();
+        s.finish().unwrap();
+        let text = String::from_utf8(s.into_inner().unwrap()).unwrap();
+        assert_eq!(text, "time,f,s,b,e\n0,0.1,\"a,\"\"b\"\"\nc\",00fe1a,\"\"\n");
     }
 
     #[test]

@@ -4,6 +4,7 @@
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
+use fmi_import::model_description::Dimension;
 use fmi_import::{Causality, Fmu, Value, VarType, Variable};
 
 use crate::component::{ComponentError, ComponentModel};
@@ -355,7 +356,28 @@ impl SystemSpec {
         }
     }
 
-    /// Applies `comp.var=value` (as `--set` gives it).
+    /// Applies `comp.var=value` assignments (as `--set` gives them):
+    /// structural parameters first, so an array's literal is checked
+    /// against the extents they give whatever the order on the command line.
+    pub fn set_all_from_text(&mut self, assignments: &[String]) -> Result<()> {
+        let structural = |sys: &SystemSpec, a: &str| {
+            a.split_once('=')
+                .and_then(|(lhs, _)| sys.resolve(lhs.trim()).ok())
+                .is_some_and(|(ci, vi)| {
+                    sys.components[ci].variables()[vi].causality == Causality::StructuralParameter
+                })
+        };
+        let (first, rest): (Vec<&String>, Vec<&String>) =
+            assignments.iter().partition(|a| structural(self, a));
+        for a in first.into_iter().chain(rest) {
+            self.set_from_text(a)?;
+        }
+        Ok(())
+    }
+
+    /// Applies `comp.var=value` (as `--set` gives it). An array variable
+    /// takes a literal of every element, nested (`[[1, 2], [3, 4]]`) or flat
+    /// in row-major order (`[1, 2, 3, 4]`); Binary takes hex digits.
     pub fn set_from_text(&mut self, assignment: &str) -> Result<()> {
         let (lhs, rhs) = assignment.split_once('=').ok_or_else(|| {
             CosimError::Usage(format!(
@@ -363,6 +385,11 @@ impl SystemSpec {
             ))
         })?;
         let (ci, vi) = self.resolve(lhs.trim())?;
+        let expected = if self.components[ci].variables()[vi].is_array {
+            Some(self.shape(ci, vi)?)
+        } else {
+            None
+        };
         let comp = &mut self.components[ci];
         let var = &comp.variables()[vi];
         let refuse = |message: String| CosimError::Variable {
@@ -370,31 +397,200 @@ impl SystemSpec {
             variable: var.name.clone(),
             message,
         };
-        if var.is_array {
-            return Err(refuse(format!(
-                "is a {}; --set takes scalar values only",
-                shape_text(var)
-            )));
+        if var.var_type == VarType::Clock {
+            return Err(refuse(
+                "is a Clock; clocked (FMI 3 scheduled and event) co-simulation is not supported, so it cannot be set"
+                    .into(),
+            ));
         }
-        if matches!(var.var_type, VarType::Clock | VarType::Binary) {
-            return Err(refuse(format!(
-                "{:?} variables cannot be set from the command line",
-                var.var_type
-            )));
-        }
-        if rhs.trim_start().starts_with('[') {
-            return Err(refuse(format!(
-                "\"{rhs}\" is an array literal, the variable is a scalar {:?}",
-                var.var_type
-            )));
-        }
-        let value = Value::parse(var.var_type, rhs).ok_or_else(|| CosimError::Variable {
-            component: comp.name.clone(),
-            variable: var.name.clone(),
-            message: format!("\"{rhs}\" is not a valid {:?} value", var.var_type),
-        })?;
+        let literal = rhs.trim_start().starts_with('[');
+        let value = if let Some(expected) = expected {
+            if !literal {
+                return Err(refuse(format!(
+                    "is a {}; give every element as an array literal, e.g. {}=[1, 2, 3]",
+                    array_text(var, &expected),
+                    var.name
+                )));
+            }
+            let (shape, items) = Value::parse_array(var.var_type, rhs)
+                .map_err(|e| refuse(format!("\"{}\": {e}", rhs.trim())))?;
+            let count: usize = expected.iter().product();
+            let flat = shape.len() == 1 && shape[0] == count;
+            if shape != expected && !flat {
+                return Err(refuse(format!(
+                    "has shape {} ({} elements), the literal has shape {} ({} elements)",
+                    fmi_import::value::shape_text(&expected),
+                    count,
+                    fmi_import::value::shape_text(&shape),
+                    items.len()
+                )));
+            }
+            Value::Array(items)
+        } else {
+            if literal {
+                return Err(refuse(format!(
+                    "is a scalar {:?}, \"{}\" is an array literal",
+                    var.var_type,
+                    rhs.trim()
+                )));
+            }
+            Value::parse(var.var_type, rhs).ok_or_else(|| {
+                refuse(format!(
+                    "\"{rhs}\" is not a valid {:?} value{}",
+                    var.var_type,
+                    match var.var_type {
+                        VarType::Binary => " (hex digits, e.g. 0x00ff)",
+                        t if fmi_import::value::integer_range(t).is_some() => {
+                            " (an integer within the type's range)"
+                        }
+                        _ => "",
+                    }
+                ))
+            })?
+        };
         let name = var.name.clone();
         comp.bind(&name, value, "--set")
+    }
+
+    /// The extents of variable `vi` of component `ci`, outermost first
+    /// (empty for a scalar). A dimension given by a structural parameter
+    /// (or constant) takes the value bound to it (`--set`, an SSP binding),
+    /// else its start value.
+    pub fn shape(&self, ci: usize, vi: usize) -> Result<Vec<usize>> {
+        let c = &self.components[ci];
+        let var = &c.variables()[vi];
+        let refuse = |message: String| CosimError::Variable {
+            component: c.name.clone(),
+            variable: var.name.clone(),
+            message,
+        };
+        var.dimensions
+            .iter()
+            .map(|d| match *d {
+                Dimension::Fixed(n) => usize::try_from(n)
+                    .map_err(|_| refuse(format!("dimension {n} is too large"))),
+                Dimension::Variable(vr) => {
+                    let (pi, p) = c
+                        .variables()
+                        .iter()
+                        .enumerate()
+                        .find(|(_, v)| v.value_reference == vr && v.alias_of.is_none())
+                        .ok_or_else(|| {
+                            refuse(format!(
+                                "a dimension names valueReference {vr}, which no variable of {} has",
+                                c.model.location().display()
+                            ))
+                        })?;
+                    let bound = c.parameters.iter().find(|(i, _, _)| *i == pi);
+                    let value = match bound {
+                        Some((_, v, _)) => Some(v.clone()),
+                        None => p
+                            .start
+                            .as_deref()
+                            .and_then(|s| Value::parse(p.var_type, s)),
+                    };
+                    let n = value.as_ref().and_then(Value::as_i128).ok_or_else(|| {
+                        refuse(format!(
+                            "its dimension is the value of {} ({:?}), which has no integer value to size it",
+                            p.name, p.var_type
+                        ))
+                    })?;
+                    usize::try_from(n).map_err(|_| {
+                        refuse(format!("its dimension {} = {n} is not a valid size", p.name))
+                    })
+                }
+            })
+            .collect()
+    }
+
+    /// A variable to record (`--outputs`): as [`SystemSpec::resolve`]; an
+    /// array is recorded whole, so an element names its array in the error.
+    pub fn resolve_output(&self, qualified: &str) -> Result<(usize, usize)> {
+        let e = match self.resolve(qualified) {
+            Ok(found) => return Ok(found),
+            Err(e) => e,
+        };
+        match self.resolve_element(qualified) {
+            Ok(Some((ci, vi, _))) => Err(CosimError::Variable {
+                component: self.components[ci].name.clone(),
+                variable: qualified.to_string(),
+                message: format!(
+                    "is an element of the array {}; arrays are recorded whole: name {} to record every element",
+                    self.column_name(ci, vi),
+                    self.column_name(ci, vi)
+                ),
+            }),
+            Ok(None) => Err(e),
+            Err(element) => Err(element),
+        }
+    }
+
+    /// An element `name[i]` / `name[i,j]` (1-based, as the result columns
+    /// are named) of an array variable: its component, variable and
+    /// row-major index. `Ok(None)` when `text` has no `[...]` suffix or its
+    /// base names no array; an index out of the shape is an error.
+    pub fn resolve_element(&self, text: &str) -> Result<Option<(usize, usize, usize)>> {
+        let Some((base, rest)) = text.trim().rsplit_once('[') else {
+            return Ok(None);
+        };
+        let Some(list) = rest.strip_suffix(']') else {
+            return Ok(None);
+        };
+        let Ok((ci, vi)) = self.resolve(base) else {
+            return Ok(None);
+        };
+        let c = &self.components[ci];
+        let var = &c.variables()[vi];
+        if !var.is_array {
+            return Ok(None);
+        }
+        let shape = self.shape(ci, vi)?;
+        let bad = |message: String| CosimError::Variable {
+            component: c.name.clone(),
+            variable: var.name.clone(),
+            message,
+        };
+        let index: Vec<usize> = list
+            .split(',')
+            .map(|i| i.trim().parse::<usize>())
+            .collect::<std::result::Result<_, _>>()
+            .map_err(|_| bad(format!("\"{text}\": the indices are not whole numbers")))?;
+        if index.len() != shape.len() || index.iter().zip(&shape).any(|(i, n)| *i < 1 || i > n) {
+            return Err(bad(format!(
+                "\"{text}\" is not an element of this {} (indices start at 1)",
+                array_text(var, &shape)
+            )));
+        }
+        let flat = index
+            .iter()
+            .zip(&shape)
+            .fold(0, |acc, (i, n)| acc * n + (i - 1));
+        Ok(Some((ci, vi, flat)))
+    }
+
+    /// The column names of variable `vi` of component `ci` with shape
+    /// `shape`: the variable's own name for a scalar, `name[i]` (1-based)
+    /// and `name[i,j]` (row-major, the last index fastest) for an array.
+    pub fn element_names(&self, ci: usize, vi: usize, shape: &[usize]) -> Vec<String> {
+        let base = self.column_name(ci, vi);
+        if shape.is_empty() {
+            return vec![base];
+        }
+        let count: usize = shape.iter().product();
+        let mut index = vec![1usize; shape.len()];
+        let mut names = Vec::with_capacity(count);
+        for _ in 0..count {
+            let parts: Vec<String> = index.iter().map(|i| i.to_string()).collect();
+            names.push(format!("{base}[{}]", parts.join(",")));
+            for d in (0..shape.len()).rev() {
+                if index[d] < shape[d] {
+                    index[d] += 1;
+                    break;
+                }
+                index[d] = 1;
+            }
+        }
+        names
     }
 
     /// The display name of a variable: bare for a single FMU, else `component.variable`.
@@ -438,19 +634,30 @@ impl ComponentSpec {
                 var.causality.as_str()
             )));
         }
-        let ok = matches!(
-            (&value, type_class(var.var_type)),
-            (Value::Real(_), "Real")
-                | (Value::Integer(_), "Real" | "Integer")
-                | (Value::Boolean(_), "Boolean")
-                | (Value::String(_), "String")
-                | (Value::Integer(0 | 1), "Boolean")
-        );
-        if !ok {
+        let elements: &[Value] = match &value {
+            Value::Array(items) => items,
+            v => std::slice::from_ref(v),
+        };
+        if matches!(value, Value::Array(_)) != var.is_array {
             return Err(err(format!(
-                "is {} and cannot take {value:?}",
-                type_class(var.var_type)
+                "is a {} and cannot take {value}",
+                shape_text(var)
             )));
+        }
+        let class = type_class(var.var_type);
+        let fits = |v: &Value| {
+            matches!(
+                (v, class),
+                (Value::Real(_) | Value::Float32(_), "Real")
+                    | (Value::Integer(_) | Value::UInt(_), "Real" | "Integer")
+                    | (Value::Boolean(_), "Boolean")
+                    | (Value::String(_), "String")
+                    | (Value::Binary(_), "Binary")
+                    | (Value::Integer(0 | 1) | Value::UInt(0 | 1), "Boolean")
+            )
+        };
+        if let Some(v) = elements.iter().find(|v| !fits(v)) {
+            return Err(err(format!("is {class} and cannot take {v:?}")));
         }
         self.parameters.retain(|(i, _, _)| *i != vi);
         self.parameters.push((vi, value, origin.to_string()));
@@ -528,11 +735,20 @@ fn file_stem(p: &Path) -> String {
         .to_string()
 }
 
+/// An array variable with its extents resolved, as a user reads it:
+/// `Float64 array of shape [2,3]`.
+pub fn array_text(v: &Variable, shape: &[usize]) -> String {
+    format!(
+        "{:?} array of shape {}",
+        v.var_type,
+        fmi_import::value::shape_text(shape)
+    )
+}
+
 /// A variable's type and shape as a user reads it: `Float64`, `Float64[3]`,
 /// `Float64[2,2]`, `UInt64[n]` (a dimension given by the variable of value
 /// reference n shows as `vr n`).
 pub fn shape_text(v: &Variable) -> String {
-    use fmi_import::model_description::Dimension;
     let t = format!("{:?}", v.var_type);
     if v.dimensions.is_empty() {
         return t;

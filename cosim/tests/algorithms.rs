@@ -522,3 +522,74 @@ fn a_stepped_master_ends_where_a_component_asks() {
     assert_eq!(m.terminated_by().map(|(c, _)| c), Some("CStair3"));
     assert!(m.finished() && m.step().is_err());
 }
+
+/// Two CArrays3 in a chain: a's y (Float64[n]) into b's u, a's structural
+/// parameter n bound by the system. Arrays go through the Float64 lane
+/// element by element, recorded as `comp.y[i]`; a size mismatch is refused
+/// by name before anything runs.
+#[test]
+fn arrays_are_exchanged_and_recorded_element_by_element() {
+    let dir = temp_dir("arrays");
+    let ssd = write_ssd(
+        &dir,
+        &[Comp("a", "CArrays3"), Comp("b", "CArrays3")],
+        &[Conn("a", "y", "b", "u", 2.0, 1.0)],
+        &[],
+        0.1,
+    );
+    let mut sys = SystemSpec::open(&ssd).unwrap();
+    sys.set_all_from_text(&["a.u=[1, 2, 3]".into(), "a.gain=10".into()])
+        .unwrap();
+    let mut o = RunOptions::for_system(&sys);
+    o.step = 0.1;
+    o.stop_time = 0.2;
+    o.algorithm = Algorithm::GaussSeidel;
+    o.outputs = Some(vec![
+        sys.resolve("a.y").unwrap(),
+        sys.resolve("b.x").unwrap(),
+        sys.resolve("b.counts").unwrap(),
+        sys.resolve("b.M").unwrap(),
+    ]);
+    let s = simulate(&sys, o.clone(), &mut |_| {}).unwrap();
+    let names: Vec<&str> = s.results.columns.iter().map(String::as_str).collect();
+    assert_eq!(
+        names,
+        [
+            "a.y[1]",
+            "a.y[2]",
+            "a.y[3]",
+            "b.x[1]",
+            "b.x[2]",
+            "b.x[3]",
+            "b.counts[1]",
+            "b.counts[2]",
+            "b.M[1,1]",
+            "b.M[1,2]",
+            "b.M[1,3]",
+            "b.M[2,1]",
+            "b.M[2,2]",
+            "b.M[2,3]"
+        ]
+    );
+    let col = |n: &str| s.results.column(n).unwrap();
+    // a.y = 10 (u + x), x' = u: at t = 0.1, x = 0.1 u.
+    assert_eq!(col("a.y[3]")[1], 10.0 * (3.0 + 0.1 * 3.0));
+    // b integrates 2 a.y + 1 over each step (Gauss-Seidel: a's new y).
+    let u_b = |t: usize| 2.0 * col("a.y[2]")[t] + 1.0;
+    assert_eq!(col("b.x[2]")[1], 0.1 * u_b(1));
+    assert_eq!(col("b.M[2,3]")[2], 23.0 + 2.0);
+    assert_eq!(col("b.counts[1]")[2], 2.0);
+
+    // Resized: a.n = 2 makes a.y two elements, b.u still has three.
+    sys.set_all_from_text(&["a.u=[1, 2]".into(), "a.n=2".into()])
+        .unwrap();
+    let e = simulate(&sys, o, &mut |_| {})
+        .err()
+        .unwrap()
+        .error
+        .to_string();
+    assert!(
+        e.contains("\"b\"") && e.contains("\"u\"") && e.contains("3 elements") && e.contains("a.y"),
+        "{e}"
+    );
+}

@@ -1,7 +1,8 @@
 //! The master allocates nothing per communication step: a run of 1000 steps
 //! makes exactly as many allocations as a run of 100 (set-up and
 //! initialization only), for Float64, Integer and Boolean connections, with
-//! the rows kept in memory (reserved up front) or streamed as CSV.
+//! the rows kept in memory (reserved up front) or streamed as CSV; also for
+//! FMI 3 arrays of those types and for String outputs recorded every step.
 
 mod common;
 
@@ -12,7 +13,17 @@ use cosim::{Master, RunOptions, SystemSpec};
 static GLOBAL: alloc_count::CountingAllocator = alloc_count::CountingAllocator;
 
 fn allocations_of_run(sys: &SystemSpec, algorithm: cosim::Algorithm, steps: u64) -> u64 {
+    allocations_recording(sys, algorithm, steps, None)
+}
+
+fn allocations_recording(
+    sys: &SystemSpec,
+    algorithm: cosim::Algorithm,
+    steps: u64,
+    outputs: Option<&[&str]>,
+) -> u64 {
     let mut o = RunOptions::for_system(sys);
+    o.outputs = outputs.map(|names| names.iter().map(|n| sys.resolve(n).unwrap()).collect());
     o.step = 1e-3;
     o.stop_time = steps as f64 * 1e-3;
     o.algorithm = algorithm;
@@ -57,4 +68,17 @@ fn per_step_cost_allocates_nothing() {
             "{algorithm:?}: {short} allocations for 100 steps, {long} for 1000"
         );
     }
+}
+
+#[test]
+fn arrays_of_lane_types_allocate_nothing_per_step() {
+    let sys = SystemSpec::open(&common::fmu("CArrays3")).unwrap();
+    let outputs: &[&str] = &["y", "x", "M", "flags"];
+    let short = allocations_recording(&sys, cosim::Algorithm::Jacobi, 100, Some(outputs));
+    let long = allocations_recording(&sys, cosim::Algorithm::Jacobi, 1000, Some(outputs));
+    assert!(short > 0);
+    assert_eq!(
+        short, long,
+        "{short} allocations for 100 steps, {long} for 1000"
+    );
 }

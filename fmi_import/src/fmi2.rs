@@ -331,6 +331,20 @@ impl Instance2 {
         Ok(unsafe { owned_strings(ptrs) })
     }
 
+    /// One string into `out`, reusing its capacity (no allocation once it
+    /// is long enough).
+    pub fn get_string_into(&mut self, vr: u32, out: &mut String) -> Result<()> {
+        self.calls.ensure_alive("fmi2GetString")?;
+        let mut ptr = [std::ptr::null::<c_char>()];
+        // SAFETY: a live instance of this binary and arguments valid for the call: one value reference, one out pointer.
+        let raw = unsafe { (self.api.get_string)(self.component, &vr, 1, ptr.as_mut_ptr()) };
+        self.calls.check(raw, "fmi2GetString")?;
+        out.clear();
+        // SAFETY: the FMU returned a NUL-terminated string (or null) that it owns until its next call; it is copied now.
+        out.push_str(&unsafe { crate::logging::c_text(ptr[0]) });
+        Ok(())
+    }
+
     pub fn set_string(&mut self, vrs: &[u32], values: &[&str]) -> Result<()> {
         self.same_len("fmi2SetString", vrs.len(), values.len())?;
         self.calls.ensure_alive("fmi2SetString")?;

@@ -72,6 +72,10 @@ api_table! {
         serialized_fmu_state_size: fmi3SerializedFMUStateSize;
         serialize_fmu_state: fmi3SerializeFMUState;
         deserialize_fmu_state: fmi3DeserializeFMUState;
+        get_binary: fmi3GetBinary;
+        set_binary: fmi3SetBinary;
+        enter_configuration_mode: fmi3EnterConfigurationMode;
+        exit_configuration_mode: fmi3ExitConfigurationMode;
     }
 }
 
@@ -317,8 +321,14 @@ impl Instance3 {
     );
 
     pub fn get_string(&mut self, vrs: &[u32]) -> Result<Vec<String>> {
+        self.get_strings(vrs, vrs.len())
+    }
+
+    /// fmi3GetString of `n_values` strings in all (array variables hold
+    /// several each).
+    pub fn get_strings(&mut self, vrs: &[u32], n_values: usize) -> Result<Vec<String>> {
         self.calls.ensure_alive("fmi3GetString")?;
-        let mut ptrs = vec![std::ptr::null::<c_char>(); vrs.len()];
+        let mut ptrs = vec![std::ptr::null::<c_char>(); n_values];
         // SAFETY: a live instance of this binary and arguments valid for the call: slices with their lengths, NUL-terminated strings, out pointers to locals.
         let raw = unsafe {
             (self.api.get_string)(
@@ -332,6 +342,118 @@ impl Instance3 {
         self.calls.check(raw, "fmi3GetString")?;
         // SAFETY: the FMU returned NUL-terminated strings (or null) that it owns until its next call; they are copied now.
         Ok(unsafe { owned_strings(ptrs) })
+    }
+
+    /// One string into `out`, reusing its capacity.
+    pub fn get_string_into(&mut self, vr: u32, out: &mut String) -> Result<()> {
+        self.calls.ensure_alive("fmi3GetString")?;
+        let mut ptr = [std::ptr::null::<c_char>()];
+        // SAFETY: a live instance of this binary and arguments valid for the call: one value reference, one out pointer.
+        let raw = unsafe { (self.api.get_string)(self.inst, &vr, 1, ptr.as_mut_ptr(), 1) };
+        self.calls.check(raw, "fmi3GetString")?;
+        out.clear();
+        // SAFETY: the FMU returned a NUL-terminated string (or null) that it owns until its next call; it is copied now.
+        out.push_str(&unsafe { crate::logging::c_text(ptr[0]) });
+        Ok(())
+    }
+
+    /// One binary into `out`, reusing its capacity.
+    pub fn get_binary_into(&mut self, vr: u32, out: &mut Vec<u8>) -> Result<()> {
+        const F: &str = "fmi3GetBinary";
+        self.calls.ensure_alive(F)?;
+        let f = self
+            .api
+            .get_binary
+            .ok_or_else(|| self.calls.unsupported(F))?;
+        let (mut size, mut ptr) = (0usize, std::ptr::null::<u8>());
+        // SAFETY: a live instance of this binary; one value reference, one size and one pointer out.
+        let raw = unsafe { f(self.inst, &vr, 1, &mut size, &mut ptr, 1) };
+        self.calls.check(raw, F)?;
+        out.clear();
+        if !ptr.is_null() && size > 0 {
+            // SAFETY: the FMU returned `size` readable bytes at `ptr`, valid until its next call; copied now.
+            out.extend_from_slice(unsafe { std::slice::from_raw_parts(ptr, size) });
+        }
+        Ok(())
+    }
+
+    /// fmi3GetBinary of `n_values` values in all, each copied out of the
+    /// FMU's memory (valid only until its next call).
+    pub fn get_binary(&mut self, vrs: &[u32], n_values: usize) -> Result<Vec<Vec<u8>>> {
+        const F: &str = "fmi3GetBinary";
+        self.calls.ensure_alive(F)?;
+        let f = self
+            .api
+            .get_binary
+            .ok_or_else(|| self.calls.unsupported(F))?;
+        let mut sizes = vec![0usize; n_values];
+        let mut ptrs = vec![std::ptr::null::<u8>(); n_values];
+        // SAFETY: a live instance of this binary; the size and pointer arrays both hold n_values entries.
+        let raw = unsafe {
+            f(
+                self.inst,
+                vrs.as_ptr(),
+                vrs.len(),
+                sizes.as_mut_ptr(),
+                ptrs.as_mut_ptr(),
+                n_values,
+            )
+        };
+        self.calls.check(raw, F)?;
+        Ok(ptrs
+            .iter()
+            .zip(&sizes)
+            .map(|(&p, &n)| {
+                if p.is_null() || n == 0 {
+                    Vec::new()
+                } else {
+                    // SAFETY: the FMU returned `n` readable bytes at `p`, valid until its next call; copied now.
+                    unsafe { std::slice::from_raw_parts(p, n) }.to_vec()
+                }
+            })
+            .collect())
+    }
+
+    /// fmi3SetBinary, one byte string per value.
+    pub fn set_binary(&mut self, vrs: &[u32], values: &[&[u8]]) -> Result<()> {
+        const F: &str = "fmi3SetBinary";
+        self.calls.ensure_alive(F)?;
+        let f = self
+            .api
+            .set_binary
+            .ok_or_else(|| self.calls.unsupported(F))?;
+        let sizes: Vec<usize> = values.iter().map(|v| v.len()).collect();
+        let ptrs: Vec<*const u8> = values.iter().map(|v| v.as_ptr()).collect();
+        // SAFETY: a live instance of this binary; each pointer addresses its size in bytes, alive for the call.
+        let raw = unsafe {
+            f(
+                self.inst,
+                vrs.as_ptr(),
+                vrs.len(),
+                sizes.as_ptr(),
+                ptrs.as_ptr(),
+                values.len(),
+            )
+        };
+        self.calls.check(raw, F).map(|_| ())
+    }
+
+    /// fmi3EnterConfigurationMode: from Instantiated, structural parameters
+    /// may then be set.
+    pub fn enter_configuration_mode(&mut self) -> Result<()> {
+        self.calls.ensure_alive("fmi3EnterConfigurationMode")?;
+        self.mode_change(
+            "fmi3EnterConfigurationMode",
+            self.api.enter_configuration_mode,
+        )
+    }
+
+    pub fn exit_configuration_mode(&mut self) -> Result<()> {
+        self.calls.ensure_alive("fmi3ExitConfigurationMode")?;
+        self.mode_change(
+            "fmi3ExitConfigurationMode",
+            self.api.exit_configuration_mode,
+        )
     }
 
     pub fn set_string(&mut self, vrs: &[u32], values: &[&str]) -> Result<()> {

@@ -4,65 +4,8 @@ use crate::error::{Error, Result};
 use crate::fmi2::{FmuState2, Instance2};
 use crate::fmi3::{FmuState3, Instance3};
 use crate::model_description::{FmiVersion, VarType, Variable};
+use crate::value::{integer_range, Value};
 use crate::DoStepOutcome;
-
-/// A variable's value, whatever its type. Integers of every width travel as
-/// i64 (u64 values above i64::MAX are not representable and are refused).
-#[derive(Debug, Clone, PartialEq)]
-pub enum Value {
-    Real(f64),
-    Integer(i64),
-    Boolean(bool),
-    String(String),
-}
-
-impl Value {
-    /// Parses text (a start value, a `--set` argument) as a value of type `t`.
-    pub fn parse(t: VarType, text: &str) -> Option<Value> {
-        let s = text.trim();
-        if t.is_real() {
-            match s {
-                "INF" | "inf" => Some(Value::Real(f64::INFINITY)),
-                "-INF" | "-inf" => Some(Value::Real(f64::NEG_INFINITY)),
-                _ => s.parse().ok().map(Value::Real),
-            }
-        } else if t.is_integer() {
-            s.parse().ok().map(Value::Integer)
-        } else if t == VarType::Boolean {
-            match s {
-                "true" | "1" => Some(Value::Boolean(true)),
-                "false" | "0" => Some(Value::Boolean(false)),
-                _ => None,
-            }
-        } else if t == VarType::String {
-            Some(Value::String(text.to_string()))
-        } else {
-            None
-        }
-    }
-
-    /// The value as f64 (booleans as 0/1), `None` for strings.
-    pub fn as_f64(&self) -> Option<f64> {
-        match self {
-            Value::Real(x) => Some(*x),
-            Value::Integer(i) => Some(*i as f64),
-            Value::Boolean(b) => Some(f64::from(u8::from(*b))),
-            Value::String(_) => None,
-        }
-    }
-}
-
-impl std::fmt::Display for Value {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self {
-            // Shortest representation that reads back to the same f64.
-            Value::Real(x) => write!(f, "{x:?}"),
-            Value::Integer(i) => write!(f, "{i}"),
-            Value::Boolean(b) => write!(f, "{}", if *b { 1 } else { 0 }),
-            Value::String(s) => f.write_str(s),
-        }
-    }
-}
 
 /// A saved FMU state.
 #[derive(Debug)]
@@ -180,122 +123,301 @@ impl Instance {
         both!(self, i => i.set_string(vrs, values))
     }
 
-    /// Reads one variable of any supported type.
+    /// Reads one scalar variable of any type (Clocks excepted), in its
+    /// type's own representation ([`Value`]). An array variable is read
+    /// with [`Instance::get_array`].
     pub fn get_value(&mut self, var: &Variable) -> Result<Value> {
+        if var.is_array {
+            return Err(self.value_usage(
+                "get",
+                var,
+                "is an array; it is read with get_array and its element count".into(),
+            ));
+        }
+        self.read(var, 1, false)
+    }
+
+    /// As [`Instance::get_value`], into `out`: a String or Binary scalar
+    /// reuses the capacity `out` already has, so reading one every step
+    /// allocates nothing once its buffer is large enough.
+    pub fn get_value_into(&mut self, var: &Variable, out: &mut Value) -> Result<()> {
+        match (var.var_type, var.is_array, &mut *self) {
+            (VarType::String, false, inst) => {
+                if !matches!(out, Value::String(_)) {
+                    *out = Value::String(String::new());
+                }
+                let Value::String(text) = out else {
+                    unreachable!("made a String above")
+                };
+                both!(inst, i => i.get_string_into(var.value_reference, text))
+            }
+            (VarType::Binary, false, Instance::V3(i)) => {
+                if !matches!(out, Value::Binary(_)) {
+                    *out = Value::Binary(Vec::new());
+                }
+                let Value::Binary(bytes) = out else {
+                    unreachable!("made a Binary above")
+                };
+                i.get_binary_into(var.value_reference, bytes)
+            }
+            _ => {
+                *out = self.get_value(var)?;
+                Ok(())
+            }
+        }
+    }
+
+    /// Reads all `len` elements (the product of its dimensions) of an FMI 3
+    /// array variable, row-major, as a [`Value::Array`].
+    pub fn get_array(&mut self, var: &Variable, len: usize) -> Result<Value> {
+        self.read(var, len, true)
+    }
+
+    fn value_usage(&self, function: &'static str, var: &Variable, message: String) -> Error {
+        Error::Usage {
+            instance: self.name().to_string(),
+            function,
+            message: format!("variable \"{}\" ({:?}): {message}", var.name, var.var_type),
+        }
+    }
+
+    /// `len` values of `var` (one get call): a scalar when `!array`.
+    fn read(&mut self, var: &Variable, len: usize, array: bool) -> Result<Value> {
         let vr = [var.value_reference];
-        let t = var.var_type;
-        let name = self.name().to_string();
-        let unsupported = |what: &str| Error::Usage {
-            instance: name.clone(),
-            function: "get",
-            message: format!("variable \"{}\": type {what} is not supported", var.name),
+        // A scalar is read into a local (no allocation per call), an array
+        // into a vector of its length.
+        macro_rules! read {
+            ($inst:expr, $f:ident, $ty:ty, $wrap:expr) => {{
+                if array {
+                    let mut v: Vec<$ty> = vec![Default::default(); len];
+                    $inst.$f(&vr, &mut v)?;
+                    Value::Array(v.into_iter().map($wrap).collect())
+                } else {
+                    let mut v: [$ty; 1] = [Default::default()];
+                    $inst.$f(&vr, &mut v)?;
+                    $wrap(v[0])
+                }
+            }};
+        }
+        let strings = |v: Vec<String>| {
+            if array {
+                Value::Array(v.into_iter().map(Value::String).collect())
+            } else {
+                Value::String(v.into_iter().next().unwrap_or_default())
+            }
         };
-        Ok(match (self, t) {
-            (s, VarType::Float64) => {
-                let mut v = [0.0];
-                s.get_real(&vr, &mut v)?;
-                Value::Real(v[0])
-            }
-            (s, VarType::Boolean) => {
-                let mut v = [false];
-                s.get_boolean(&vr, &mut v)?;
-                Value::Boolean(v[0])
-            }
-            (s, VarType::String) => Value::String(s.get_string(&vr)?.pop().unwrap_or_default()),
+        Ok(match (&mut *self, var.var_type) {
+            (Instance::V2(i), VarType::Float64) => read!(i, get_real, f64, Value::Real),
             (Instance::V2(i), VarType::Int32 | VarType::Enumeration) => {
-                let mut v = [0];
-                i.get_integer(&vr, &mut v)?;
-                Value::Integer(i64::from(v[0]))
+                read!(i, get_integer, i32, |x: i32| Value::Integer(x.into()))
             }
-            (Instance::V3(i), t) => {
-                macro_rules! get {
-                    ($f:ident, $ty:ty) => {{
-                        let mut v: [$ty; 1] = [Default::default()];
-                        i.$f(&vr, &mut v)?;
-                        v[0]
-                    }};
+            (Instance::V2(i), VarType::Boolean) => read!(i, get_boolean, bool, Value::Boolean),
+            (Instance::V2(i), VarType::String) => strings(i.get_string(&vr)?),
+            (Instance::V3(i), t) => match t {
+                VarType::Float64 => read!(i, get_float64, f64, Value::Real),
+                VarType::Float32 => read!(i, get_float32, f32, Value::Float32),
+                VarType::Int8 => read!(i, get_int8, i8, |x: i8| Value::Integer(x.into())),
+                VarType::UInt8 => read!(i, get_uint8, u8, |x: u8| Value::UInt(x.into())),
+                VarType::Int16 => read!(i, get_int16, i16, |x: i16| Value::Integer(x.into())),
+                VarType::UInt16 => read!(i, get_uint16, u16, |x: u16| Value::UInt(x.into())),
+                VarType::Int32 => read!(i, get_int32, i32, |x: i32| Value::Integer(x.into())),
+                VarType::UInt32 => read!(i, get_uint32, u32, |x: u32| Value::UInt(x.into())),
+                VarType::Int64 | VarType::Enumeration => {
+                    read!(i, get_int64, i64, Value::Integer)
                 }
-                match t {
-                    VarType::Float32 => Value::Real(f64::from(get!(get_float32, f32))),
-                    VarType::Int8 => Value::Integer(get!(get_int8, i8).into()),
-                    VarType::UInt8 => Value::Integer(get!(get_uint8, u8).into()),
-                    VarType::Int16 => Value::Integer(get!(get_int16, i16).into()),
-                    VarType::UInt16 => Value::Integer(get!(get_uint16, u16).into()),
-                    VarType::Int32 => Value::Integer(get!(get_int32, i32).into()),
-                    VarType::UInt32 => Value::Integer(get!(get_uint32, u32).into()),
-                    VarType::Int64 | VarType::Enumeration => Value::Integer(get!(get_int64, i64)),
-                    VarType::UInt64 => {
-                        let u = get!(get_uint64, u64);
-                        Value::Integer(
-                            i64::try_from(u).map_err(|_| unsupported("UInt64 above i64::MAX"))?,
-                        )
+                VarType::UInt64 => read!(i, get_uint64, u64, Value::UInt),
+                VarType::Boolean => read!(i, get_boolean, bool, Value::Boolean),
+                VarType::String => strings(i.get_strings(&vr, len)?),
+                VarType::Binary => {
+                    let v = i.get_binary(&vr, len)?;
+                    if array {
+                        Value::Array(v.into_iter().map(Value::Binary).collect())
+                    } else {
+                        Value::Binary(v.into_iter().next().unwrap_or_default())
                     }
-                    other => return Err(unsupported(other.xml_name(FmiVersion::V3))),
                 }
+                VarType::Clock => {
+                    return Err(self.value_usage(
+                        "get",
+                        var,
+                        "Clocks are not read: clocked (scheduled and event) co-simulation is not supported".into(),
+                    ))
+                }
+            },
+            (s, t) => {
+                return Err(s.value_usage(
+                    "get",
+                    var,
+                    format!("type {} is not an FMI 2.0 type", t.xml_name(FmiVersion::V3)),
+                ))
             }
-            (_, other) => return Err(unsupported(other.xml_name(FmiVersion::V2))),
         })
     }
 
-    /// Writes one variable of any supported type; the value must fit the type.
+    /// Writes one variable of any type (Clocks excepted): a scalar value to a
+    /// scalar, a [`Value::Array`] of every element to an array variable. Each
+    /// value must fit the type: an integer into a float, 0 or 1 into a
+    /// Boolean, integers only within the type's range (checked before the
+    /// FMU is called).
     pub fn set_value(&mut self, var: &Variable, value: &Value) -> Result<()> {
         let vr = [var.value_reference];
-        let name = self.name().to_string();
-        let mismatch = || Error::Usage {
-            instance: name.clone(),
-            function: "set",
-            message: format!(
-                "variable \"{}\" of type {:?} cannot take the value {value:?}",
-                var.name, var.var_type
-            ),
-        };
-        let int = |lo: i128, hi: i128| -> Result<i64> {
-            match value {
-                Value::Integer(i) if (*i as i128) >= lo && (*i as i128) <= hi => Ok(*i),
-                _ => Err(mismatch()),
+        let t = var.var_type;
+        let elements: &[Value] = match (value, var.is_array) {
+            (Value::Array(items), true) => items,
+            (Value::Array(items), false) => {
+                return Err(self.value_usage(
+                    "set",
+                    var,
+                    format!(
+                        "is a scalar and cannot take an array of {} elements",
+                        items.len()
+                    ),
+                ))
             }
+            (v, true) => {
+                return Err(self.value_usage(
+                    "set",
+                    var,
+                    format!("is an array and cannot take the scalar {v}"),
+                ))
+            }
+            (v, false) => std::slice::from_ref(v),
         };
-        match (self, var.var_type) {
-            (s, VarType::Float64) => match value {
-                Value::Real(x) => s.set_real(&vr, &[*x]),
-                Value::Integer(i) => s.set_real(&vr, &[*i as f64]),
-                _ => Err(mismatch()),
-            },
-            (s, VarType::Boolean) => match value {
-                Value::Boolean(b) => s.set_boolean(&vr, &[*b]),
-                Value::Integer(i @ (0 | 1)) => s.set_boolean(&vr, &[*i == 1]),
-                _ => Err(mismatch()),
-            },
-            (s, VarType::String) => match value {
-                Value::String(t) => s.set_string(&vr, &[t.as_str()]),
-                _ => Err(mismatch()),
-            },
+        let bad = |s: &Instance, v: &Value| {
+            s.value_usage("set", var, format!("cannot take the value {v:?}"))
+        };
+        // Each element converted to the Rust type of the call; a scalar
+        // goes through a one-element local (no allocation per call).
+        macro_rules! write {
+            ($inst:expr, $f:ident, $ty:ty, $conv:expr) => {{
+                let conv = $conv;
+                if let [v] = elements {
+                    let x: $ty = match conv(v) {
+                        Some(x) => x,
+                        None => return Err(bad(self, v)),
+                    };
+                    $inst.$f(&vr, &[x])
+                } else {
+                    let mut xs: Vec<$ty> = Vec::with_capacity(elements.len());
+                    for v in elements {
+                        match conv(v) {
+                            Some(x) => xs.push(x),
+                            None => return Err(bad(self, v)),
+                        }
+                    }
+                    $inst.$f(&vr, &xs)
+                }
+            }};
+        }
+        let f64_of = |v: &Value| match v {
+            Value::Real(x) => Some(*x),
+            Value::Float32(x) => Some(f64::from(*x)),
+            Value::Integer(_) | Value::UInt(_) => v.as_f64(),
+            _ => None,
+        };
+        let f32_of = |v: &Value| match v {
+            Value::Float32(x) => Some(*x),
+            Value::Real(x) => Some(*x as f32),
+            Value::Integer(_) | Value::UInt(_) => v.as_f64().map(|x| x as f32),
+            _ => None,
+        };
+        let bool_of = |v: &Value| match v {
+            Value::Boolean(b) => Some(*b),
+            Value::Integer(i @ (0 | 1)) => Some(*i == 1),
+            Value::UInt(u @ (0 | 1)) => Some(*u == 1),
+            _ => None,
+        };
+        // The integer of `v` if it lies inside type `ty`'s range.
+        let int_of = |ty: VarType, v: &Value| {
+            let (lo, hi) = integer_range(ty)?;
+            v.as_i128().filter(|n| *n >= lo && *n <= hi)
+        };
+        match (&mut *self, t) {
+            (Instance::V2(i), VarType::Float64) => write!(i, set_real, f64, f64_of),
             (Instance::V2(i), VarType::Int32 | VarType::Enumeration) => {
-                i.set_integer(&vr, &[int(i32::MIN.into(), i32::MAX.into())? as i32])
+                write!(i, set_integer, i32, |v| int_of(VarType::Int32, v).map(|n| n as i32))
+            }
+            (Instance::V2(i), VarType::Boolean) => write!(i, set_boolean, bool, bool_of),
+            (s @ Instance::V2(_), VarType::String) | (s @ Instance::V3(_), VarType::String) => {
+                let mut texts = Vec::with_capacity(elements.len());
+                for v in elements {
+                    match v {
+                        Value::String(x) => texts.push(x.as_str()),
+                        other => return Err(bad(s, other)),
+                    }
+                }
+                s.set_string(&vr, &texts)
             }
             (Instance::V3(i), t) => match t {
-                VarType::Float32 => match value {
-                    Value::Real(x) => i.set_float32(&vr, &[*x as f32]),
-                    Value::Integer(n) => i.set_float32(&vr, &[*n as f32]),
-                    _ => Err(mismatch()),
-                },
-                VarType::Int8 => i.set_int8(&vr, &[int(i8::MIN.into(), i8::MAX.into())? as i8]),
-                VarType::UInt8 => i.set_uint8(&vr, &[int(0, u8::MAX.into())? as u8]),
-                VarType::Int16 => {
-                    i.set_int16(&vr, &[int(i16::MIN.into(), i16::MAX.into())? as i16])
+                VarType::Float64 => write!(i, set_float64, f64, f64_of),
+                VarType::Float32 => write!(i, set_float32, f32, f32_of),
+                VarType::Int8 => write!(i, set_int8, i8, |v| int_of(t, v).map(|n| n as i8)),
+                VarType::UInt8 => write!(i, set_uint8, u8, |v| int_of(t, v).map(|n| n as u8)),
+                VarType::Int16 => write!(i, set_int16, i16, |v| int_of(t, v).map(|n| n as i16)),
+                VarType::UInt16 => {
+                    write!(i, set_uint16, u16, |v| int_of(t, v).map(|n| n as u16))
                 }
-                VarType::UInt16 => i.set_uint16(&vr, &[int(0, u16::MAX.into())? as u16]),
-                VarType::Int32 => {
-                    i.set_int32(&vr, &[int(i32::MIN.into(), i32::MAX.into())? as i32])
+                VarType::Int32 => write!(i, set_int32, i32, |v| int_of(t, v).map(|n| n as i32)),
+                VarType::UInt32 => {
+                    write!(i, set_uint32, u32, |v| int_of(t, v).map(|n| n as u32))
                 }
-                VarType::UInt32 => i.set_uint32(&vr, &[int(0, u32::MAX.into())? as u32]),
                 VarType::Int64 | VarType::Enumeration => {
-                    i.set_int64(&vr, &[int(i64::MIN.into(), i64::MAX.into())?])
+                    write!(i, set_int64, i64, |v| int_of(t, v).map(|n| n as i64))
                 }
-                VarType::UInt64 => i.set_uint64(&vr, &[int(0, i64::MAX.into())? as u64]),
-                _ => Err(mismatch()),
+                VarType::UInt64 => {
+                    write!(i, set_uint64, u64, |v| int_of(t, v).map(|n| n as u64))
+                }
+                VarType::Boolean => write!(i, set_boolean, bool, bool_of),
+                VarType::Binary => {
+                    let mut bytes = Vec::with_capacity(elements.len());
+                    for v in elements {
+                        match v {
+                            Value::Binary(b) => bytes.push(b.as_slice()),
+                            other => return Err(bad(self, other)),
+                        }
+                    }
+                    match self {
+                        Instance::V3(i) => i.set_binary(&vr, &bytes),
+                        Instance::V2(_) => unreachable!("matched as FMI 3 above"),
+                    }
+                }
+                VarType::Clock => Err(self.value_usage(
+                    "set",
+                    var,
+                    "Clocks are not set: clocked (scheduled and event) co-simulation is not supported".into(),
+                )),
+                VarType::String => unreachable!("matched above"),
             },
-            _ => Err(mismatch()),
+            (s, t) => Err(s.value_usage(
+                "set",
+                var,
+                format!("type {} is not an FMI 2.0 type", t.xml_name(FmiVersion::V3)),
+            )),
+        }
+    }
+
+    /// FMI 3 Configuration Mode (from Instantiated): structural parameters
+    /// can be set in it. FMI 2 has none.
+    pub fn enter_configuration_mode(&mut self) -> Result<()> {
+        match self {
+            Instance::V3(i) => i.enter_configuration_mode(),
+            Instance::V2(i) => Err(Error::Usage {
+                instance: i.name().into(),
+                function: "enterConfigurationMode",
+                message: "FMI 2.0 has no configuration mode (structural parameters are FMI 3)"
+                    .into(),
+            }),
+        }
+    }
+
+    pub fn exit_configuration_mode(&mut self) -> Result<()> {
+        match self {
+            Instance::V3(i) => i.exit_configuration_mode(),
+            Instance::V2(i) => Err(Error::Usage {
+                instance: i.name().into(),
+                function: "exitConfigurationMode",
+                message: "FMI 2.0 has no configuration mode".into(),
+            }),
         }
     }
 

@@ -27,19 +27,21 @@ mod instance;
 pub mod logging;
 pub mod model_description;
 mod status;
+pub mod value;
 pub mod xml;
 
 use std::path::{Path, PathBuf};
 use std::sync::{Arc, Mutex};
 
 pub use error::{Error, Result};
-pub use instance::{FmuState, Instance, Value};
+pub use instance::{FmuState, Instance};
 pub use logging::{LogLevel, LogRecord, LogSink, MemorySink, StderrSink};
 pub use model_description::{
     Causality, CoSimulation, DefaultExperiment, FmiVersion, Initial, ModelDescription,
     ModelDescriptionError, VarType, Variability, Variable,
 };
 pub use status::Status;
+pub use value::Value;
 
 /// How a doStep ended.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

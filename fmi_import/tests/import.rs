@@ -64,15 +64,17 @@ fn fmi3_feedthrough_every_type() {
     let mut inst = start(&fmu, "ft3", &opts);
     let cases = [
         ("float64", Value::Real(1.0 / 3.0)),
-        ("float32", Value::Real(0.25)),
+        // Exchanged as f32 through fmi3Get/SetFloat32: 0.1f32 comes back as itself.
+        ("float32", Value::Float32(0.1)),
         ("int8", Value::Integer(-128)),
-        ("uint8", Value::Integer(255)),
+        ("uint8", Value::UInt(255)),
         ("int16", Value::Integer(-32768)),
-        ("uint16", Value::Integer(65535)),
+        ("uint16", Value::UInt(65535)),
         ("int32", Value::Integer(i32::MIN.into())),
-        ("uint32", Value::Integer(u32::MAX.into())),
+        ("uint32", Value::UInt(u32::MAX.into())),
         ("int64", Value::Integer(i64::MIN)),
-        ("uint64", Value::Integer(i64::MAX)),
+        ("uint64", Value::UInt(1 << 63)),
+        ("uint64", Value::UInt(u64::MAX)),
         ("boolean", Value::Boolean(true)),
         ("string", Value::String("ünïcode".into())),
     ];
@@ -82,12 +84,39 @@ fn fmi3_feedthrough_every_type() {
         inst.set_value(input, value).unwrap();
         assert_eq!(&inst.get_value(output).unwrap(), value, "{t}");
     }
+    // A signed value within an unsigned type's range is taken exactly.
+    let uint64_in = md.variable("uint64_in").unwrap();
+    inst.set_value(uint64_in, &Value::Integer(7)).unwrap();
+    assert_eq!(
+        inst.get_value(md.variable("uint64_out").unwrap()).unwrap(),
+        Value::UInt(7)
+    );
     let uint8 = md.variable("uint8_in").unwrap();
+    for bad in [
+        Value::Integer(256),
+        Value::Integer(-1),
+        Value::UInt(u64::MAX),
+    ] {
+        let err = inst.set_value(uint8, &bad).unwrap_err().to_string();
+        assert!(err.contains("uint8_in"), "{err}");
+    }
     let err = inst
-        .set_value(uint8, &Value::Integer(256))
+        .set_value(md.variable("int64_in").unwrap(), &Value::UInt(1 << 63))
         .unwrap_err()
         .to_string();
-    assert!(err.contains("uint8_in"), "{err}");
+    assert!(err.contains("int64_in"), "{err}");
+    // Arrays and scalars are not confused.
+    let err = inst
+        .set_value(
+            md.variable("float64_in").unwrap(),
+            &Value::Array(vec![Value::Real(1.0)]),
+        )
+        .unwrap_err()
+        .to_string();
+    assert!(
+        err.contains("float64_in") && err.contains("scalar"),
+        "{err}"
+    );
 }
 
 #[test]

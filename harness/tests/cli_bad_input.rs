@@ -166,20 +166,28 @@ fn single_fmu_errors_name_the_variable_and_what_is_wrong() {
         &["variable \"nope.x\": no such variable"],
     );
     fails_with(
-        &run_fmu(ft, &["--set", "y=1"]),
-        &["variable \"y\": is a Float64[3] array; --set takes scalar values only"],
+        &run_fmu(ft, &["--set", "A=1"]),
+        &["variable \"A\": is a Float64 array of shape [2,2]; give every element as an array literal"],
+    );
+    fails_with(
+        &run_fmu(ft, &["--set", "A=[1,2,3]"]),
+        &["variable \"A\": has shape [2,2] (4 elements), the literal has shape [3] (3 elements)"],
+    );
+    fails_with(
+        &run_fmu(ft, &["--set", "A=[[1,2],[3]]"]),
+        &["variable \"A\"", "ragged array literal"],
     );
     fails_with(
         &run_fmu(ft, &["--set", "u=[1,2,3]"]),
-        &["variable \"u\": \"[1,2,3]\" is an array literal, the variable is a scalar Float64"],
+        &["variable \"u\": is a scalar Float64, \"[1,2,3]\" is an array literal"],
+    );
+    fails_with(
+        &run_fmu(ft, &["--outputs", "y[2]"]),
+        &["variable \"y[2]\": is an element of the array y; arrays are recorded whole"],
     );
     fails_with(
         &run_fmu(ft, &["--set", "u=abc"]),
         &["variable \"u\": \"abc\" is not a valid Float64 value"],
-    );
-    fails_with(
-        &run_fmu(ft, &["--outputs", "y"]),
-        &["variable \"y\": is a Float64[3] array; arrays are not recorded"],
     );
     fails_with(
         &run_fmu(ft, &["--outputs", "tick"]),
@@ -206,17 +214,14 @@ fn aliases_are_listed_and_recordable_under_every_name() {
     let csv = String::from_utf8_lossy(&o.stdout);
     assert_eq!(csv.lines().next(), Some("time,h_ft,h"));
     assert_eq!(csv.lines().nth(1), Some("0,3,3"));
-    // The default recording says what it leaves out.
+    // Every output is recorded by default, an array as one column per element.
     let o = run_fmu("CShapes3", &[]);
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(o.status.success(), "{err}");
-    assert!(
-        err.contains("not recorded (not a scalar number or boolean): y (Float64[3] array)"),
-        "{err}"
-    );
+    assert!(!err.contains("not recorded"), "{err}");
     assert_eq!(
         String::from_utf8_lossy(&o.stdout).lines().next(),
-        Some("time,h,h_ft")
+        Some("time,h,h_ft,y[1],y[2],y[3]")
     );
 }
 

@@ -170,8 +170,11 @@ fn describe(out: &mut String, model: &dyn ComponentModel) {
                 dims.join(",")
             )
         };
+        // A scalar number's start is shown whole (a UInt64 has 20 digits);
+        // long strings, binaries and array starts are shortened.
         let start = v.start.clone().unwrap_or_default();
-        let start = if start.chars().count() > 14 {
+        let whole = !v.is_array && (v.var_type.is_real() || v.var_type.is_integer());
+        let start = if !whole && start.chars().count() > 14 {
             format!("{}…", start.chars().take(13).collect::<String>())
         } else {
             start

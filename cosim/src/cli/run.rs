@@ -94,13 +94,10 @@ pub fn run(args: Args, prog: &str) -> Result<(), Box<dyn Error>> {
 fn plan(args: &Args) -> Result<(SystemSpec, RunOptions), Box<dyn Error>> {
     let mut sys = SystemSpec::open(&args.file)?;
     if let Some(p) = &args.parameters {
-        for s in crate::ssp::parameter_assignments(p, &args.parameters_component)? {
-            sys.set_from_text(&s)?;
-        }
+        let assignments = crate::ssp::parameter_assignments(p, &args.parameters_component)?;
+        sys.set_all_from_text(&assignments)?;
     }
-    for s in &args.sets {
-        sys.set_from_text(s)?;
-    }
+    sys.set_all_from_text(&args.sets)?;
     let mut opts = RunOptions::for_system(&sys);
     if let Some(t) = args.start_time {
         opts.start_time = t;
@@ -135,7 +132,7 @@ fn plan(args: &Args) -> Result<(SystemSpec, RunOptions), Box<dyn Error>> {
         opts.outputs = Some(
             args.outputs
                 .iter()
-                .map(|o| sys.resolve(o.trim()))
+                .map(|o| sys.resolve_output(o.trim()))
                 .collect::<Result<Vec<_>, _>>()?,
         );
     }
@@ -240,7 +237,7 @@ pub(crate) fn simulate(
     started();
     if !master.unrecorded().is_empty() {
         eprintln!(
-            "{prog}: not recorded (not a scalar number or boolean): {}",
+            "{prog}: not recorded (clocks): {}",
             master.unrecorded().join(", ")
         );
     }
