@@ -424,6 +424,80 @@ mod tests {
         assert_eq!(f(&3.0), "");
     }
 
+    /// The decoded RGB pixels and width of a PNG.
+    fn pixels(path: &Path) -> (Vec<u8>, usize) {
+        let file = std::io::BufReader::new(std::fs::File::open(path).unwrap());
+        let mut reader = png::Decoder::new(file).read_info().unwrap();
+        let mut buf = vec![0; reader.output_buffer_size().unwrap()];
+        let info = reader.next_frame(&mut buf).unwrap();
+        assert_eq!(info.color_type, png::ColorType::Rgb);
+        (buf, info.width as usize)
+    }
+
+    #[test]
+    fn cells_are_drawn_where_their_axis_puts_them() {
+        let dir = std::env::temp_dir().join(format!("harness-heatmap-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("cells.png");
+        let colours = [
+            RGBColor(200, 0, 0),
+            RGBColor(0, 160, 0),
+            RGBColor(0, 0, 200),
+        ];
+        let style = Style {
+            caption: 12,
+            margin: 10,
+            x_label_area: 30,
+            y_label_area: 40,
+            tick_labels: 10,
+            axis_desc: 10,
+            cell_text: 10,
+            legend: 10,
+        };
+        // Three cells in one row over x = 10, 20, 30: the middle one spans
+        // the middle third of the plotting area, which holds the image centre.
+        let panel = Panel {
+            title: String::new(),
+            x: Axis {
+                desc: "x".into(),
+                first: 10.0,
+                last: 30.0,
+                step: 10.0,
+                ticks: Ticks::Auto,
+            },
+            y: Axis::cells("y", vec!["only".into()]),
+            cells: (0..3)
+                .map(|k| Cell {
+                    centre: (10.0 + 10.0 * k as f64, 0.0),
+                    colour: colours[k],
+                    text: None,
+                })
+                .collect(),
+            contours: Vec::new(),
+            colour_bar: None,
+            style,
+        };
+        let (w, h) = (600usize, 300usize);
+        let figure = Figure {
+            size: (w as u32, h as u32),
+            title: None,
+            panels: vec![panel],
+        };
+        write(&path, &figure).unwrap();
+        let (px, width) = pixels(&path);
+        assert_eq!(width, w);
+        let at = |x: usize, y: usize| {
+            let k = 3 * (y * w + x);
+            RGBColor(px[k], px[k + 1], px[k + 2])
+        };
+        assert_eq!(at(w / 2, h / 2), colours[1]);
+        // Left of centre by a third of the plot: the first cell; right: the last.
+        assert_eq!(at(w / 2 - w / 4, h / 2), colours[0]);
+        assert_eq!(at(w / 2 + w / 4, h / 2), colours[2]);
+        // The corners are outside the plot: background.
+        assert_eq!(at(2, 2), WHITE);
+    }
+
     #[test]
     fn a_figure_is_written_as_png() {
         let dir = std::env::temp_dir().join(format!("harness-heatmap-{}", std::process::id()));

@@ -60,21 +60,37 @@ fn cells(
     out
 }
 
+/// Draws the map of `rows` into a PNG at `path` if `spec` asks for one.
 pub fn draw_map(spec: &SweepSpec, rows: &[Row], path: &Path) -> Result<(), SweepError> {
-    let Some((ax, ay)) = &spec.map else {
+    let Some(figure) = figure(spec, rows)? else {
         return Ok(());
     };
+    heatmap::write(path, &figure).map_err(|e| SweepError::Io {
+        path: path.to_path_buf(),
+        message: e.to_string(),
+    })
+}
+
+/// The map's panels, `None` if the spec has no `[map]`.
+fn figure(spec: &SweepSpec, rows: &[Row]) -> Result<Option<Figure>, SweepError> {
+    let Some((ax, ay)) = &spec.map else {
+        return Ok(None);
+    };
+    // A parsed spec's map axes are grid axes; one built in code is checked here.
     let names = spec.parameter_names();
-    let kx = names
-        .iter()
-        .position(|n| n == ax)
-        .expect("map axes are grid axes");
-    let ky = names
-        .iter()
-        .position(|n| n == ay)
-        .expect("map axes are grid axes");
-    let xs = &spec.grid.iter().find(|g| &g.name == ax).unwrap().values;
-    let ys = &spec.grid.iter().find(|g| &g.name == ay).unwrap().values;
+    let axis = |name: &String| {
+        let column = names.iter().position(|n| n == name);
+        let grid = spec.grid.iter().find(|g| &g.name == name);
+        match (column, grid) {
+            (Some(k), Some(g)) => Ok((k, &g.values)),
+            _ => Err(SweepError::Spec {
+                file: spec.name.clone(),
+                field: "map".into(),
+                message: format!("\"{name}\" is not a grid axis"),
+            }),
+        }
+    };
+    let ((kx, xs), (ky, ys)) = (axis(ax)?, axis(ay)?);
     let mut panels: Vec<(String, Vec<Cell>, bool)> = Vec::new();
     let all: Vec<&Row> = rows.iter().collect();
     for &v in &spec.variants {
@@ -130,13 +146,97 @@ pub fn draw_map(spec: &SweepSpec, rows: &[Row], path: &Path) -> Result<(), Sweep
             style: STYLE,
         })
         .collect::<Vec<_>>();
-    let figure = Figure {
+    Ok(Some(Figure {
         size: (560 * panels.len() as u32, 560),
         title: Some((format!("sweep {}: {} runs", spec.name, rows.len()), 22)),
         panels,
-    };
-    heatmap::write(path, &figure).map_err(|e| SweepError::Io {
-        path: path.to_path_buf(),
-        message: e.to_string(),
-    })
+    }))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::heatmap::Ticks;
+
+    const SPEC: &str = r#"
+name = "m"
+stop_time = 1.0
+variants = ["conventional", "complemented"]
+[grid]
+"controller.Omega_lim" = [1.0, 2.0]
+"leg.effort_scale" = [0.5, 1.0, 1.5]
+[map]
+x = "leg.effort_scale"
+y = "controller.Omega_lim"
+"#;
+
+    /// One run per controller and point; the conventional one loses
+    /// control at effort 1.5, the complemented one nowhere.
+    fn rows() -> Vec<Row> {
+        let mut out = Vec::new();
+        for (p, (omega_lim, effort)) in [1.0, 2.0]
+            .into_iter()
+            .flat_map(|o| [0.5, 1.0, 1.5].map(move |e| (o, e)))
+            .enumerate()
+        {
+            for v in [Variant::Conventional, Variant::Complemented] {
+                out.push(Row {
+                    index: out.len(),
+                    fields: vec![out.len().to_string(), v.label().into(), p.to_string()],
+                    wall_s: 0.0,
+                    variant: v,
+                    params: vec![omega_lim, effort],
+                    lost: v == Variant::Conventional && effort == 1.5,
+                });
+            }
+        }
+        out
+    }
+
+    #[test]
+    fn one_panel_per_controller_and_one_for_the_paper_s_result() {
+        let spec = SweepSpec::parse(SPEC, "m.toml").unwrap();
+        let f = figure(&spec, &rows()).unwrap().unwrap();
+        assert_eq!(f.size, (3 * 560, 560));
+        assert_eq!(f.title, Some(("sweep m: 12 runs".to_string(), 22)));
+        let [conv, comp, paper] = &f.panels[..] else {
+            panic!("three panels, got {}", f.panels.len());
+        };
+        assert_eq!(conv.title, "conventional: loss-of-control rate");
+        assert!(matches!(&conv.x.ticks, Ticks::PerCell(l) if l == &["0.500", "1.000", "1.500"]));
+        assert_eq!(
+            (conv.x.desc.as_str(), conv.y.desc.as_str()),
+            ("leg.effort_scale", "controller.Omega_lim")
+        );
+        let red = ColourScale::GreenRed.colour(1.0);
+        let green = ColourScale::GreenRed.colour(0.0);
+        for p in [conv, comp, paper] {
+            assert_eq!(p.cells.len(), 6);
+        }
+        for c in &conv.cells {
+            let lost = c.centre.0 == 2.0;
+            assert_eq!(c.colour, if lost { red } else { green }, "{c:?}");
+            assert_eq!(c.text.as_deref(), Some(if lost { "1/1" } else { "0/1" }));
+        }
+        assert!(comp.cells.iter().all(|c| c.colour == green));
+        // Where the paper's result holds is the good outcome: green there, red elsewhere.
+        for c in &paper.cells {
+            let holds = c.centre.0 == 2.0;
+            assert_eq!(c.colour, if holds { green } else { red }, "{c:?}");
+        }
+    }
+
+    #[test]
+    fn no_map_without_axes_and_a_wrong_axis_is_named() {
+        let mut spec = SweepSpec::parse(SPEC, "m.toml").unwrap();
+        spec.map = Some(("leg.effort_scale".into(), "robot.warp".into()));
+        let e = figure(&spec, &rows()).unwrap_err().to_string();
+        assert!(
+            e.contains("robot.warp") && e.contains("not a grid axis"),
+            "{e}"
+        );
+        spec.map = None;
+        assert!(figure(&spec, &rows()).unwrap().is_none());
+        assert!(draw_map(&spec, &rows(), Path::new("/nonexistent/m.png")).is_ok());
+    }
 }
