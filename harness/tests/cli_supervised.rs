@@ -72,6 +72,9 @@ fn a_crash_or_exit_inside_the_fmu_is_reported_by_name_and_every_row_is_kept() {
             "{err}"
         );
         assert!(err.contains("CCrash2.fmu"), "{err}");
+        // Where: the backtrace's FMI function of the FMU (glibc Linux).
+        #[cfg(all(target_os = "linux", target_env = "gnu"))]
+        assert!(err.contains(" in fmi2DoStep"), "{err}");
         if how == 3 {
             assert!(
                 err.contains(&format!("exit({code}) was called inside FMU")),
@@ -128,6 +131,8 @@ fn rows_on_stdout_are_kept_too_and_fmi3_exit_is_caught() {
     assert!(err.contains("ended with exit code 0"), "{err}");
     assert!(err.contains("exit(0) was called inside FMU"), "{err}");
     assert!(err.contains("CExit3.fmu"), "{err}");
+    #[cfg(all(target_os = "linux", target_env = "gnu"))]
+    assert!(err.contains("CExit3.fmu in fmi3DoStep"), "{err}");
     assert!(
         err.contains("the 251 rows up to t = 0.25 s are in stdout"),
         "{err}"
@@ -142,6 +147,7 @@ fn a_crash_in_a_system_names_its_components() {
         &dir,
         &[
             common::Comp("src", "CSource2"),
+            common::Comp("good", "CCrash2"),
             common::Comp("bad", "CCrash2"),
         ],
         &[],
@@ -155,7 +161,7 @@ fn a_crash_in_a_system_names_its_components() {
             "--step",
             "0.01",
             "--outputs",
-            "src.y,bad.y",
+            "src.y,good.y,bad.y",
             "--output",
             out.to_str().unwrap(),
         ],
@@ -163,8 +169,13 @@ fn a_crash_in_a_system_names_its_components() {
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(!o.status.success(), "{err}");
     assert!(err.contains("killed by SIGSEGV"), "{err}");
-    assert!(err.contains("one of the components src ("), "{err}");
-    assert!(err.contains("bad ("), "{err}");
+    // Two instances of one binary cannot be told apart; the other FMU is
+    // not blamed.
+    assert!(
+        err.contains("CCrash2.fmu (components \"good\", \"bad\") crashed in fmi2DoStep"),
+        "{err}"
+    );
+    assert!(!err.contains("CSource2"), "{err}");
     assert!(err.contains("the 11 rows up to t = 0.1 s"), "{err}");
     let csv = std::fs::read_to_string(&out).unwrap();
     assert_eq!(csv.lines().count(), 12, "{csv}");

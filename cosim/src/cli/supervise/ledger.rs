@@ -47,6 +47,10 @@ struct Header {
     len: AtomicU64,
     written: AtomicU64,
     committed: AtomicU64,
+    /// 1 + the component whose FMU was running when the process died.
+    culprit_component: AtomicU32,
+    /// 1 + the index in `blame::FUNCTIONS` of the FMI function it was in.
+    culprit_function: AtomicU32,
 }
 
 /// A shared anonymous mapping: the header, then the buffer.
@@ -125,6 +129,23 @@ impl Ledger {
         let h = self.header();
         h.last_time.store(time.to_bits(), Ordering::Release);
         h.rows.fetch_add(1, Ordering::AcqRel);
+    }
+
+    /// Notes the component (and FMI function) the process died in; only
+    /// atomic stores, for a signal handler.
+    pub fn note_culprit(&self, component: u32, function: Option<u32>) {
+        let h = self.header();
+        h.culprit_function
+            .store(function.map_or(0, |f| f + 1), Ordering::Release);
+        h.culprit_component.store(component + 1, Ordering::Release);
+    }
+
+    /// The component and FMI function noted, if any.
+    pub fn culprit(&self) -> Option<(usize, Option<usize>)> {
+        let h = self.header();
+        let c = h.culprit_component.load(Ordering::Acquire).checked_sub(1)?;
+        let f = h.culprit_function.load(Ordering::Acquire).checked_sub(1);
+        Some((c as usize, f.map(|f| f as usize)))
     }
 
     /// Marks everything handed to the writer so far as whole rows.

@@ -25,6 +25,7 @@
 //! the rows kept. SIGINT and SIGTERM are forwarded to the child, which stops
 //! at the next communication point as before; a second one kills it.
 
+pub mod blame;
 pub mod ledger;
 
 use std::error::Error;
@@ -206,7 +207,8 @@ fn child(
             Format::Mat => Box::new(Ledgered::new(MatSink::new(w), ledger)),
         };
         simulate(sys, opts, &mut *sink, prog, where_, &mut || {
-            ledger.set_phase(Phase::Running)
+            ledger.set_phase(Phase::Running);
+            blame::arm(sys, ledger);
         })
     }));
     let message = match outcome {
@@ -397,6 +399,18 @@ fn culprit(sys: &SystemSpec) -> String {
     }
 }
 
+/// The FMU of component `ci`, with every component that shares its binary.
+fn named_culprit(sys: &SystemSpec, ci: usize) -> String {
+    let names = blame::component_names(sys, ci);
+    let location = sys.components[ci].model.location().display().to_string();
+    if sys.components.len() == 1 {
+        return format!("FMU {location}");
+    }
+    let names: Vec<String> = names.iter().map(|n| format!("\"{n}\"")).collect();
+    let s = if names.len() == 1 { "" } else { "s" };
+    format!("FMU {location} (component{s} {})", names.join(", "))
+}
+
 /// The child ended without its completion message.
 #[allow(clippy::too_many_arguments)]
 fn died(
@@ -422,12 +436,18 @@ fn died(
     } else {
         Death::Exit(libc::WEXITSTATUS(status))
     };
-    let who = culprit(sys);
+    let (who, in_function) = match ledger.culprit() {
+        Some((ci, function)) => (
+            named_culprit(sys, ci),
+            function.map_or(String::new(), |f| format!(" in {}", blame::FUNCTIONS[f])),
+        ),
+        None => (culprit(sys), String::new()),
+    };
     let cause = match death {
         Death::Signal { .. } => {
-            format!("{who} crashed (`--in-process` under a debugger shows where)")
+            format!("{who} crashed{in_function} (`--in-process` under a debugger shows where)")
         }
-        Death::Exit(code) => format!("exit({code}) was called inside {who}"),
+        Death::Exit(code) => format!("exit({code}) was called inside {who}{in_function}"),
         Death::SecondInterrupt(_) => "the run was cut short".to_string(),
     };
     let phase = ledger.phase();
