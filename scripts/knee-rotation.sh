@@ -21,7 +21,7 @@ cargo build --release -p harness
 
 echo "== building and packaging the FMUs and the SSP system into dist/"
 if ! cargo xtask dist; then
-    echo "knee-rotation.sh: WARNING: 'cargo xtask dist' failed; the experiment falls back to the in-process closed loop (it says so in its output and report)" >&2
+    echo "knee-rotation.sh: WARNING: 'cargo xtask dist' failed; the experiment falls back to the same system with the FMUs' models in process (it says so in its output and report)" >&2
 fi
 
 echo "== running the knee-rotation experiment"

@@ -5,7 +5,7 @@
 #[path = "../../identify/tests/common/mod.rs"]
 mod common;
 
-use harness::experiment::ExperimentConfig;
+use harness::experiment::{Assignments, RunControl};
 
 #[test]
 fn identified_ssv_sets_the_experiment_robot() {
@@ -23,23 +23,29 @@ fn identified_ssv_sets_the_experiment_robot() {
     identify::output::write_all(&id, &out, &[]).unwrap();
     let sets = cosim::ssp::parameter_assignments(&out.join("identified.ssv"), "robot").unwrap();
     assert!(sets.len() >= 8, "{sets:?}");
-    let mut cfg = ExperimentConfig::paper();
+    let mut sys = knee_system::in_process_system().unwrap();
+    let mut assign = Assignments::new(&mut sys, RunControl::default());
     for s in &sets {
-        cfg.set_from_text(s).unwrap_or_else(|e| panic!("{s}: {e}"));
+        assign.apply(s).unwrap_or_else(|e| panic!("{s}: {e}"));
     }
+    let robot = &sys.components[sys.component_index("robot").unwrap()];
+    let bound = |name: String| {
+        let vi = robot
+            .variables()
+            .iter()
+            .position(|v| v.name == name)
+            .unwrap_or_else(|| panic!("robot.{name}"));
+        match robot.parameters.iter().find(|(i, _, _)| *i == vi) {
+            Some((_, fmi_import::Value::Real(x), _)) => *x,
+            other => panic!("robot.{name} is not bound to a number: {other:?}"),
+        }
+    };
     for (i, a) in id.actuators.iter().enumerate() {
-        let d = cfg.robot.drives.drive[i];
         let c = a.coulomb_n.value.unwrap();
-        assert!(
-            (d.coulomb - c).abs() < 1e-5,
-            "actuator {i}: {} vs {c}",
-            d.coulomb
-        );
+        let d = bound(format!("actuator_coulomb{}", i + 1));
+        assert!((d - c).abs() < 1e-5, "actuator {i}: {d} vs {c}");
         let b = a.viscous_n_s_per_m.value.unwrap();
-        assert!(
-            (d.damping - b).abs() < 1e-5,
-            "actuator {i}: {} vs {b}",
-            d.damping
-        );
+        let d = bound(format!("actuator_damping{}", i + 1));
+        assert!((d - b).abs() < 1e-5, "actuator {i}: {d} vs {b}");
     }
 }

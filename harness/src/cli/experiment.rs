@@ -27,8 +27,8 @@ pub struct Args {
     /// The component the --parameters file is for.
     #[arg(long, default_value = "robot")]
     pub parameters_component: String,
-    /// auto: the SSP co-simulation (built with `cargo xtask dist` if missing), else the in-process loop;
-    /// cosim: only the co-simulation; in-process: only the in-process loop.
+    /// auto: the SSP co-simulation (built with `cargo xtask dist` if missing), else the same system
+    /// with the FMUs' models in process; cosim: only the FMUs; in-process: only the models in process.
     #[arg(long, default_value = "auto")]
     pub engine: String,
     /// The SSP system to run.

@@ -2,18 +2,16 @@
 //! complemented controller on the same simulated patient, twice the same
 //! system with `controller.avoidance` false and true.
 //!
-//! Two engines give the same columns (`component.variable`, one row per
-//! controller cycle):
-//! - [`cosim`]: `dist/systems/knee_rotation.ssp` through the harness's
-//!   multi-rate Gauss-Seidel master (the FMUs);
-//! - [`closed_loop`]: the same loop in process, `plant` + `controller`
-//!   called directly (fast: sweeps, tests, and the fallback while the FMUs
-//!   are not built).
+//! One wiring, `knee_system`'s, through the `cosim` master ([`cosim`]), with
+//! two kinds of components that give the same numbers bit for bit:
+//! `dist/systems/knee_rotation.ssp` (the FMUs), or the same system with the
+//! FMUs' models linked in (no FMU built or loaded: sweeps, tests, and the
+//! fallback while the FMUs are not built). Columns `component.variable`, one
+//! row per controller cycle.
 
-pub mod closed_loop;
-pub mod config;
 pub mod cosim;
 pub mod parameter;
+pub mod settings;
 
 use std::path::{Path, PathBuf};
 use std::time::Duration;
@@ -21,10 +19,9 @@ use std::time::Duration;
 use serde_json::{json, Map, Value};
 use thiserror::Error;
 
-pub use closed_loop::{column_names, run_closed_loop, LoopRun};
-pub use config::ExperimentConfig;
+pub use settings::{Assignments, Recording, RunControl};
 
-use crate::report::{self, Context, Criteria, ReportError, RunReport, RunTable};
+use crate::report::{self, Context, ReportError, RunReport, RunTable};
 
 #[derive(Debug, Error)]
 pub enum ExperimentError {
@@ -45,10 +42,6 @@ pub enum ExperimentError {
     },
     #[error("parameter {name} cannot be set: {reason}")]
     NotSettable { name: String, reason: &'static str },
-    #[error("plant: {0}")]
-    Plant(String),
-    #[error("controller: {0}")]
-    Controller(String),
     #[error("co-simulation: {0}")]
     Cosim(String),
     #[error(transparent)]
@@ -131,35 +124,6 @@ pub struct VariantRun {
     pub report: RunReport,
     pub wall: Duration,
     pub failure: Option<(f64, String)>,
-}
-
-/// Runs one variant in process and analyses it.
-/// The sweep's in-process closed loop of `base` with `variant` (see
-/// [`closed_loop`]); `harness experiment --engine in-process` runs
-/// [`cosim::run_variant_in_process`] instead, the SSP's wiring in process.
-pub fn run_closed_loop_variant(
-    base: &ExperimentConfig,
-    variant: Variant,
-) -> Result<VariantRun, ExperimentError> {
-    let mut cfg = base.clone();
-    for s in variant.sets() {
-        cfg.set_from_text(s)?;
-    }
-    let run = run_closed_loop(&cfg)?;
-    let report = report::analyse(
-        &run.table,
-        variant.label(),
-        &format!("in-process closed loop, {}", variant.label()),
-        &cfg.robot.robot,
-        &Criteria::default(),
-    )?;
-    Ok(VariantRun {
-        variant,
-        table: run.table,
-        report,
-        wall: run.wall,
-        failure: run.failure,
-    })
 }
 
 /// The engine that made the runs.

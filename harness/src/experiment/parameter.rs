@@ -86,26 +86,59 @@ const fn extra(
     }
 }
 
-/// The conveniences of `--set` and sweep specs beyond the FMUs' variables,
-/// checked before the tables (so `leg.effort_scale` is the relative scale
-/// below, not the FMU parameter of that name).
-pub const EXTRAS: [Extra; 10] = [
-    extra(Component::Robot, "coulomb_scale", VarType::Real, Some(0.0),
-        "Coulomb friction of all four drives as a multiple of the configured (default) values"),
-    extra(Component::Leg, "effort_scale", VarType::Real, None,
-        "every push's amplitudes (all components) as a multiple of the configured (default) ones"),
-    extra(Component::Leg, "push_Mz", VarType::Real, None,
-        "the peak internal-rotation moment Mz of every push (N m)"),
-    extra(Component::Leg, "push_rise", VarType::Real, Some(0.0), "the rise time of every push (s)"),
-    extra(Component::Leg, "push_hold", VarType::Real, Some(0.0), "the hold time of every push (s)"),
-    extra(Component::Leg, "push_fall", VarType::Real, Some(0.0), "the fall time of every push (s)"),
-    extra(Component::Experiment, "stop_time", VarType::Real, Some(0.0), "simulated time of a run (s)"),
-    extra(Component::Experiment, "command_delay_steps", VarType::Integer, Some(0.0),
-        "plant steps between a controller cycle's sampling instant and its command reaching the drives"),
-    extra(Component::Experiment, "saturate_drives", VarType::Boolean, None,
-        "drive forces from the saturated volts (true) or the unsaturated PD+G force tau (false)"),
-    extra(Component::Experiment, "stop_after_loss", VarType::Real, Some(0.0),
-        "end a run this long after control was lost (s)"),
+/// The conveniences of `--set` and sweep specs beyond the FMUs' variables
+/// (checked before the tables), each expanded into the FMU variables it
+/// stands for or a setting of the run ([`super::settings`]).
+pub const EXTRAS: [Extra; 7] = [
+    extra(
+        Component::Robot,
+        "coulomb_scale",
+        VarType::Real,
+        Some(0.0),
+        "Coulomb friction of all four drives as a multiple of the configured (default) values",
+    ),
+    extra(
+        Component::Leg,
+        "push_Mz",
+        VarType::Real,
+        None,
+        "the peak internal-rotation moment Mz of every push (N m)",
+    ),
+    extra(
+        Component::Leg,
+        "push_rise",
+        VarType::Real,
+        Some(0.0),
+        "the rise time of every push (s)",
+    ),
+    extra(
+        Component::Leg,
+        "push_hold",
+        VarType::Real,
+        Some(0.0),
+        "the hold time of every push (s)",
+    ),
+    extra(
+        Component::Leg,
+        "push_fall",
+        VarType::Real,
+        Some(0.0),
+        "the fall time of every push (s)",
+    ),
+    extra(
+        Component::Experiment,
+        "stop_time",
+        VarType::Real,
+        Some(0.0),
+        "simulated time of a run (s)",
+    ),
+    extra(
+        Component::Experiment,
+        "stop_after_loss",
+        VarType::Real,
+        Some(0.0),
+        "end a run this long after control was lost (s)",
+    ),
 ];
 
 /// A parsed value, typed as its declaration says.
@@ -231,19 +264,13 @@ mod tests {
     use super::*;
 
     #[test]
-    fn extras_are_not_fmu_variables_except_the_documented_effort_scale() {
+    fn extras_are_not_fmu_variables() {
         for e in &EXTRAS {
             let in_table = e
                 .component
                 .table()
                 .is_some_and(|t| t.variables.iter().any(|v| v.name == e.name));
-            assert_eq!(
-                in_table,
-                e.component == Component::Leg && e.name == "effort_scale",
-                "{}.{}",
-                e.component.name(),
-                e.name
-            );
+            assert!(!in_table, "{}.{}", e.component.name(), e.name);
         }
     }
 

@@ -10,6 +10,55 @@ use serde_json::{json, Value};
 use super::table::RunTable;
 use super::ReportError;
 
+/// Every column [`analyse`] and [`super::label_of`] read from a run of the
+/// knee system besides `time` (the fallbacks for other recordings, such as
+/// `robot.x_c` without `robot.x`, are not needed): a run recorded with only
+/// these gives the same report as one with every variable (a test checks
+/// it), so a run that is only analysed (a sweep's) records just these.
+pub const ANALYSED_COLUMNS: [&str; 41] = [
+    "controller.cycles",
+    "controller.x_a",
+    "controller.z_a",
+    "controller.theta_a",
+    "controller.psi_a",
+    "controller.q1_a",
+    "controller.q2_a",
+    "controller.q3_a",
+    "controller.q4_a",
+    "controller.q1_d",
+    "controller.q2_d",
+    "controller.q3_d",
+    "controller.q4_d",
+    "controller.tau1",
+    "controller.tau2",
+    "controller.tau3",
+    "controller.tau4",
+    "controller.dIota1",
+    "controller.dIota2",
+    "controller.dIota3",
+    "controller.dIota4",
+    "controller.minOmega_a",
+    "controller.minOmega_c",
+    "controller.q1_c",
+    "controller.q2_c",
+    "controller.q3_c",
+    "controller.q4_c",
+    "controller.Mz_c",
+    "controller.ext_pin",
+    "controller.t_s",
+    "controller.Omega_lim",
+    "controller.avoidance",
+    "controller.ext_pin_gate_c",
+    "controller.anti_chatter",
+    "controller.v_d",
+    "robot.x",
+    "robot.z",
+    "robot.theta",
+    "robot.psi",
+    "robot.detJ",
+    "robot.minOmega",
+];
+
 /// The thresholds of "lost control": while Δι = 0 the true pose may not
 /// depart from `X_a` by more than these (translation as the distance in the
 /// x-z plane; each angle on its own).
@@ -25,6 +74,34 @@ impl Default for Criteria {
             translation_m: 0.020,
             angle_rad: 5f64.to_radians(),
         }
+    }
+}
+
+impl Criteria {
+    /// Departure of the true pose from `X_a`: (distance in the x-z plane,
+    /// the larger of |θ| and |ψ|).
+    pub fn departure(x_true: &[f64; 4], x_a: &[f64; 4]) -> (f64, f64) {
+        let e: [f64; 4] = std::array::from_fn(|k| x_true[k] - x_a[k]);
+        (e[0].hypot(e[1]), e[2].abs().max(e[3].abs()))
+    }
+
+    /// Whether one controller cycle shows control lost, and why: det J of
+    /// the true pose against its start value `det0` (0: unknown), then,
+    /// while Δι = 0, the departure from `X_a`.
+    pub fn loss(
+        &self,
+        det0: f64,
+        det_j: f64,
+        d_iota: [i32; 4],
+        x_true: &[f64; 4],
+        x_a: &[f64; 4],
+    ) -> Option<LossReason> {
+        if det0 != 0.0 && det_j * det0 < 0.0 {
+            return Some(LossReason::DetJSignChange);
+        }
+        let (tr, ang) = Criteria::departure(x_true, x_a);
+        (d_iota == [0; 4] && (tr > self.translation_m || ang > self.angle_rad))
+            .then_some(LossReason::DepartedFromXa)
     }
 }
 
@@ -374,19 +451,12 @@ pub fn analyse(
     let mut lost = None;
     let (mut max_tr, mut max_ang) = (0.0f64, 0.0f64);
     for i in 0..n {
-        let d = true_det_j[i];
-        if det0 != 0.0 && d * det0 < 0.0 {
-            lost = Some((time[i], LossReason::DetJSignChange));
+        if let Some(reason) = criteria.loss(det0, true_det_j[i], d_iota[i], &x_true[i], &x_a[i]) {
+            lost = Some((time[i], reason));
             break;
         }
         if d_iota[i] == [0; 4] {
-            let e: [f64; 4] = std::array::from_fn(|k| x_true[i][k] - x_a[i][k]);
-            let tr = e[0].hypot(e[1]);
-            let ang = e[2].abs().max(e[3].abs());
-            if tr > criteria.translation_m || ang > criteria.angle_rad {
-                lost = Some((time[i], LossReason::DepartedFromXa));
-                break;
-            }
+            let (tr, ang) = Criteria::departure(&x_true[i], &x_a[i]);
             max_tr = max_tr.max(tr);
             max_ang = max_ang.max(ang);
         }

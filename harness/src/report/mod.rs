@@ -19,7 +19,9 @@ use robot::Robot;
 use serde_json::{json, Map, Value};
 use thiserror::Error;
 
-pub use analysis::{analyse, Criteria, LossReason, RunReport, LOST_CONTROL_DEFINITION};
+pub use analysis::{
+    analyse, Criteria, LossReason, RunReport, ANALYSED_COLUMNS, LOST_CONTROL_DEFINITION,
+};
 pub use table::RunTable;
 
 use figures::{Panel, Series, Stroke, BLUE_C, GREEN_C, GREY_C, ORANGE_C, PURPLE_C, RED_C};

@@ -19,8 +19,9 @@ use thiserror::Error;
 
 pub use spec::SweepSpec;
 
-use crate::experiment::{self, ExperimentConfig, Variant};
-use crate::report::{self, Criteria, RunTable};
+use crate::experiment::{self, Recording, RunControl, Variant};
+use crate::report::{self, RunTable};
+use cosim::SystemSpec;
 
 #[derive(Debug, Error)]
 pub enum SweepError {
@@ -129,43 +130,10 @@ fn opt(v: Option<f64>) -> String {
     v.map_or(String::new(), num)
 }
 
-/// The configuration of run `index`.
-pub fn config_of(
-    spec: &SweepSpec,
-    index: usize,
-) -> Result<(ExperimentConfig, Variant, Vec<f64>, usize), SweepError> {
-    let (values, variant, point) = spec.run_point(index);
-    let names = spec.parameter_names();
-    let params_text = || {
-        names
-            .iter()
-            .zip(&values)
-            .map(|(n, v)| format!("{n}={v}"))
-            .collect::<Vec<_>>()
-            .join(" ")
-    };
-    let fail = |message: String| SweepError::Run {
-        index,
-        params: params_text(),
-        message,
-    };
-    let mut cfg = ExperimentConfig::paper();
-    cfg.stop_time = spec.stop_time;
-    cfg.stop_after_loss = spec.stop_after_loss;
-    for (k, v) in &spec.set {
-        cfg.set(k, v).map_err(|e| fail(e.to_string()))?;
-    }
-    for (n, v) in names.iter().zip(&values) {
-        cfg.set(n, &format!("{v}"))
-            .map_err(|e| fail(e.to_string()))?;
-    }
-    for s in variant.sets() {
-        cfg.set_from_text(s).map_err(|e| fail(e.to_string()))?;
-    }
-    Ok((cfg, variant, values, point))
-}
-
-/// Runs and analyses run `index`.
+/// Runs and analyses run `index`: the spec's `system`, else the knee system
+/// with its models in process ([`knee_system::in_process_system`], the same
+/// wiring, master and numbers), with the spec's `set`, the run's parameters
+/// and its variant.
 pub fn run_one(spec: &SweepSpec, index: usize) -> Result<Row, SweepError> {
     let started = Instant::now();
     let names = spec.parameter_names();
@@ -180,36 +148,32 @@ pub fn run_one(spec: &SweepSpec, index: usize) -> Result<Row, SweepError> {
             .join(" "),
         message,
     };
-    let (rep, end_time) = match &spec.system {
-        None => {
-            let (cfg, _, _, _) = config_of(spec, index)?;
-            let run = experiment::run_closed_loop(&cfg).map_err(|e| fail(e.to_string()))?;
-            let rep = report::analyse(
-                &run.table,
-                variant.label(),
-                "sweep",
-                &cfg.robot.robot,
-                &Criteria::default(),
-            )
-            .map_err(|e| fail(e.to_string()))?;
-            (rep, run.end_time)
-        }
-        Some(ssp) => {
-            let mut sets: Vec<String> = spec.set.iter().map(|(k, v)| format!("{k}={v}")).collect();
-            sets.extend(names.iter().zip(&values).map(|(n, v)| format!("{n}={v}")));
-            let run = experiment::cosim::run_variant(ssp, variant, &sets, Some(spec.stop_time))
-                .map_err(|e| fail(e.to_string()))?;
-            if let Some((t, m)) = &run.failure {
-                return Err(fail(format!("the co-simulation failed at t = {t} s: {m}")));
-            }
-            let end = run
-                .table
-                .column("time")
-                .and_then(|c| c.last().copied())
-                .unwrap_or(0.0);
-            (run.report, end)
-        }
+    let (sys, source) = match &spec.system {
+        None => (
+            knee_system::in_process_system(),
+            "sweep (in process)".to_string(),
+        ),
+        Some(ssp) => (SystemSpec::open(ssp), format!("sweep ({})", ssp.display())),
     };
+    let sys = sys.map_err(|e| fail(e.to_string()))?;
+    let mut sets: Vec<String> = spec.set.iter().map(|(k, v)| format!("{k}={v}")).collect();
+    sets.extend(names.iter().zip(&values).map(|(n, v)| format!("{n}={v}")));
+    let control = RunControl {
+        stop_time: Some(spec.stop_time),
+        stop_after_loss: spec.stop_after_loss,
+        recording: Recording::Analysed,
+    };
+    let run = experiment::cosim::run_system(sys, &source, variant, &sets, control)
+        .map_err(|e| fail(e.to_string()))?;
+    if let Some((t, m)) = &run.failure {
+        return Err(fail(format!("the co-simulation failed at t = {t} s: {m}")));
+    }
+    let end_time = run
+        .table
+        .column("time")
+        .and_then(|c| c.last().copied())
+        .unwrap_or(0.0);
+    let rep = run.report;
     let m = &rep.metrics;
     let mut fields = vec![
         index.to_string(),

@@ -56,8 +56,8 @@ pub struct SweepSpec {
     pub name: String,
     pub stop_time: f64,
     pub stop_after_loss: Option<f64>,
-    /// Co-simulate this SSP system instead of the in-process loop (FMU
-    /// variable names only; `stop_after_loss` does not apply).
+    /// Co-simulate this SSP system (its FMUs) instead of the knee system
+    /// with its models in process.
     pub system: Option<std::path::PathBuf>,
     pub variants: Vec<Variant>,
     pub seed: u64,
