@@ -10,6 +10,8 @@
 //!     export SLURM_CONF=/tmp/knee-slurm/slurm.conf
 //!     cargo bench -p harness --bench sweep_throughput [-- --seeds 8 --shards 8 --rounds 3]
 //!
+//! `HARNESS=PATH` runs another `harness` binary instead of this build's.
+//!
 //! Figures on the 2-core build machine are in harness/README.md.
 
 use std::path::{Path, PathBuf};
@@ -185,7 +187,11 @@ fn main() {
 
 fn bench() -> Result<(), String> {
     let o = options()?;
-    let harness = PathBuf::from(env!("CARGO_BIN_EXE_harness"));
+    // `HARNESS=PATH` measures another build (side by side with this one).
+    let harness = std::env::var_os("HARNESS")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| PathBuf::from(env!("CARGO_BIN_EXE_harness")));
+    println!("harness: {}", harness.display());
     let ssp = Path::new(env!("CARGO_MANIFEST_DIR")).join("../dist/systems/knee_rotation.ssp");
     if !ssp.is_file() {
         return Err(format!("{} missing: run `cargo xtask dist`", ssp.display()));
