@@ -109,6 +109,11 @@ pub struct ControlConfig {
     /// (`--log run.csv` listens on `run.sock`); without either, none.
     #[serde(default)]
     pub socket: Option<PathBuf>,
+    /// A TOML file of `NAME = value` tunables, watched while the loop
+    /// runs: its entries that differ from the controller's values are
+    /// asked for at the start, and every entry that changes later.
+    #[serde(default)]
+    pub parameter_file: Option<PathBuf>,
     /// Changes applied in one cycle at most, between two doSteps (the rest
     /// wait for the next cycle).
     #[serde(default = "default_max_per_cycle")]
@@ -120,6 +125,7 @@ impl Default for ControlConfig {
         ControlConfig {
             enabled: true,
             socket: None,
+            parameter_file: None,
             max_per_cycle: default_max_per_cycle(),
         }
     }

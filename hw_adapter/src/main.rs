@@ -51,6 +51,10 @@ enum Command {
         /// `control.socket`; default: beside the log, `run.csv` -> `run.sock`).
         #[arg(long)]
         control_socket: Option<PathBuf>,
+        /// Watch this TOML file of NAME = value tunables (overrides
+        /// `control.parameter_file`).
+        #[arg(long)]
+        parameter_file: Option<PathBuf>,
     },
     /// Change tunable parameters of a running `run` through its control socket.
     Set {
@@ -128,7 +132,15 @@ fn main() -> ExitCode {
             log,
             summary,
             control_socket,
-        } => run(config, duration, log, summary, control_socket),
+            parameter_file,
+        } => run(
+            config,
+            duration,
+            log,
+            summary,
+            control_socket,
+            parameter_file,
+        ),
         Command::Set {
             socket,
             list,
@@ -233,6 +245,7 @@ fn run(
     log: Option<PathBuf>,
     summary: Option<PathBuf>,
     control_socket: Option<PathBuf>,
+    parameter_file: Option<PathBuf>,
 ) -> ExitCode {
     hw_adapter::rt::signals::ignore_file_size_limit();
     let cfg = match Config::from_file(&config) {
@@ -245,6 +258,10 @@ fn run(
     let mut cfg = cfg;
     if let Some(p) = control_socket {
         cfg.control.socket = Some(p);
+        cfg.control.enabled = true;
+    }
+    if let Some(p) = parameter_file {
+        cfg.control.parameter_file = Some(p);
         cfg.control.enabled = true;
     }
     if duration.is_some_and(|d| !d.is_finite() || d <= 0.0) {

@@ -472,7 +472,7 @@ pub fn run_live(
         // The loop's side goes first: the server then answers what the
         // loop never took.
         drop(side);
-        summary.control_socket = Some(server.socket.display().to_string());
+        summary.control_socket = server.socket.as_ref().map(|p| p.display().to_string());
         summary.parameter_changes = server.finish();
     }
     summary.stop_reason = stop_reason;

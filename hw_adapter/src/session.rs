@@ -260,16 +260,30 @@ pub fn parameter_log(log: &Path) -> PathBuf {
 pub fn run(cfg: &Config, opts: &RunOptions, log: Option<&Path>) -> Result<Summary, SessionError> {
     let mut controller = open_controller(cfg, opts.host_executable.as_deref())?;
     let mut backend = open_backend(cfg)?;
-    let control = control_socket(cfg, log).map(|socket| ServerOptions {
+    let socket = control_socket(cfg, log);
+    let parameter_file = cfg
+        .control
+        .parameter_file
+        .as_ref()
+        .filter(|_| cfg.control.enabled)
+        .map(|p| cfg.resolve(p));
+    let control = (socket.is_some() || parameter_file.is_some()).then(|| ServerOptions {
         socket,
+        parameter_file,
         events: log.map(parameter_log),
         period_s: cfg.r#loop.period_s,
         max_per_cycle: cfg.control.max_per_cycle,
     });
-    if let Some(o) = &control {
+    if let Some(p) = control.as_ref().and_then(|o| o.socket.as_ref()) {
         eprintln!(
             "hw_adapter: live parameter changes: hw_adapter set --socket {} NAME=VALUE",
-            o.socket.display()
+            p.display()
+        );
+    }
+    if let Some(p) = control.as_ref().and_then(|o| o.parameter_file.as_ref()) {
+        eprintln!(
+            "hw_adapter: live parameter changes: watching {}",
+            p.display()
         );
     }
     Ok(runner::run_live(

@@ -584,6 +584,16 @@ pub fn check(cfg: &Config) -> Check {
             ));
         }
     }
+    if c.parameter_file
+        .as_ref()
+        .is_some_and(|p| p.as_os_str().is_empty())
+    {
+        return Err(Invalid::new(
+            "control.parameter_file",
+            "\"\"",
+            "must name a TOML file of NAME = value tunables",
+        ));
+    }
     Ok(())
 }
 

@@ -100,6 +100,7 @@ const BASE: &[(&str, &str, &str)] = &[
     ("control", "enabled", "true"),
     ("control", "socket", "\"/run/hw_adapter/control.sock\""),
     ("control", "max_per_cycle", "4"),
+    ("control", "parameter_file", "\"tunables.toml\""),
 ];
 
 /// The bad values tried: (section, key, value). Several per key where the
@@ -210,6 +211,7 @@ const BAD: &[(&str, &str, &str)] = &[
     ("control", "socket", "\"\""),
     ("control", "max_per_cycle", "0"),
     ("control", "max_per_cycle", "64"),
+    ("control", "parameter_file", "\"\""),
 ];
 
 fn render(replace: Option<(&str, &str, &str)>) -> String {

@@ -77,12 +77,25 @@ fn run_with_client(
     seconds: f64,
     client: impl FnOnce(&mut Client) -> Vec<String> + Send + 'static,
 ) -> Run {
+    run_with(cfg, controller, backend, seconds, None, client)
+}
+
+/// `run_with_client`, also watching `parameter_file`.
+fn run_with(
+    cfg: &Config,
+    controller: &mut dyn ControllerLink,
+    backend: &mut dyn hw_adapter::backend::Backend,
+    seconds: f64,
+    parameter_file: Option<PathBuf>,
+    client: impl FnOnce(&mut Client) -> Vec<String> + Send + 'static,
+) -> Run {
     let tag = free_udp_port();
     let log_path = scratch(&format!("live-{tag}.csv"));
     let socket = scratch(&format!("live-{tag}.sock"));
     let events = hw_adapter::session::parameter_log(&log_path);
     let o = ServerOptions {
-        socket: socket.clone(),
+        socket: Some(socket.clone()),
+        parameter_file,
         events: Some(events.clone()),
         period_s: cfg.r#loop.period_s,
         max_per_cycle: cfg.control.max_per_cycle,
@@ -417,4 +430,75 @@ fn the_in_process_controller_takes_the_same_changes() {
     assert_eq!(roll.outcome, "refused");
     assert!(roll.reason.contains("outside its range"), "{}", roll.reason);
     assert!(r.answers[0].starts_with("applied k_x "), "{:?}", r.answers);
+}
+
+/// Writes `text` to `path` as an editor does: a new file renamed over it.
+fn write_file(path: &Path, text: &str) {
+    let tmp = path.with_extension("toml.tmp");
+    std::fs::write(&tmp, text).unwrap();
+    std::fs::rename(&tmp, path).unwrap();
+}
+
+#[test]
+fn a_watched_parameter_file_applies_what_changes_in_it() {
+    let _g = daq_lock();
+    let (_rig, cfg, mut backend) = loopback_robot(RigOptions::default());
+    let cfg = hosted_config(
+        &cfg,
+        "[reference]\npose = [0.0, 0.751, 0.0, 0.0]\nwrench = [0.0, 0.0, 0.0, 0.0]\n\
+         [controller.parameters]\navoidance = false\n",
+    );
+    let file = scratch(&format!("tunables-{}.toml", free_udp_port()));
+    // Kp4 as the controller has it (not asked for), a dead zone that differs.
+    std::fs::write(&file, "Kp4 = 255168.2\ndeadZone_Fz = 0.5\n").unwrap();
+    let mut ctl = Hosted::spawn(&cfg, Path::new(env!("CARGO_BIN_EXE_hw_adapter"))).unwrap();
+    let f = file.clone();
+    let r = run_with(
+        &cfg,
+        &mut ctl,
+        &mut backend,
+        1.5,
+        Some(file.clone()),
+        move |_| {
+            std::thread::sleep(Duration::from_millis(400));
+            write_file(&f, "Kp4 = 280000\ndeadZone_Fz = 0.5\nOmega_lim = 120\n");
+            std::thread::sleep(Duration::from_millis(400));
+            write_file(&f, "Kp4 = \n");
+            std::thread::sleep(Duration::from_millis(300));
+            Vec::new()
+        },
+    );
+    assert!(r.summary.faults.is_empty(), "{:?}", r.summary.fault_details);
+    assert_eq!(r.summary.cycles, 150);
+    assert!(
+        r.changes.iter().all(|c| c.source == "file"),
+        "{:?}",
+        r.changes
+    );
+    assert_eq!(r.changes.len(), 4, "{:?}", r.changes);
+    // At the start: only what differs from the controller.
+    let dz = change(&r, "deadZone_Fz", "0.5");
+    assert_eq!((dz.outcome.as_str(), dz.cycle, dz.new), ("applied", 0, 0.5));
+    // The edit: the changed entries only; the refused one keeps its value.
+    let kp = change(&r, "Kp4", "280000");
+    assert_eq!(kp.outcome, "applied", "{kp:?}");
+    let c = kp.cycle as usize;
+    assert!(c > 10, "applied at cycle {c}");
+    let kp4 = r.log.col("controller.Kp4");
+    assert!(kp4[..c].iter().all(|&k| k == kp.old) && kp4[c..].iter().all(|&k| k == 280000.0));
+    let lim = change(&r, "Omega_lim", "120");
+    assert_eq!(lim.outcome, "refused");
+    assert!(lim.reason.contains("outside its range"), "{}", lim.reason);
+    // A version that does not parse: refused naming the file, nothing applied.
+    let bad = change(&r, "parameter_file", &file.display().to_string());
+    assert_eq!(bad.outcome, "refused");
+    assert!(
+        bad.reason.contains("nothing of this version is applied"),
+        "{}",
+        bad.reason
+    );
+    assert_eq!(r.log.last("controller.Kp4"), 280000.0);
+    let rows = event_rows(&r.events);
+    assert_eq!(rows.len(), 4);
+    assert!(rows.iter().all(|row| row["source"] == "file"));
 }

@@ -153,7 +153,8 @@ fn the_running_loop_does_not_allocate_while_parameters_change() {
     .unwrap();
     let socket = scratch(&format!("noalloc-live-{tag}.sock"));
     let o = ServerOptions {
-        socket: socket.clone(),
+        socket: Some(socket.clone()),
+        parameter_file: None,
         events: None,
         period_s: cfg.r#loop.period_s,
         max_per_cycle: cfg.control.max_per_cycle,

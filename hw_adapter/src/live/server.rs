@@ -1,6 +1,7 @@
 //! The control socket: a Unix domain socket (mode 0600) served by one
 //! thread outside the loop, one request per line, one answer line per
-//! request (socat-compatible: `socat - UNIX-CONNECT:live.sock`).
+//! request (socat-compatible: `socat - UNIX-CONNECT:live.sock`); and the
+//! watched parameter file, served by the same thread.
 //!
 //! ```text
 //! set NAME=VALUE | set NAME VALUE
@@ -16,6 +17,15 @@
 //! running when it was refused; `time` is that cycle's session time. Every
 //! change, applied or refused, is also a row of the parameter log (CSV)
 //! and an entry of the summary.
+//!
+//! The parameter file (`control.parameter_file`) is a TOML table of
+//! `NAME = value` pairs, looked at every 100 ms (modification time, size,
+//! inode, so an editor's write-and-rename is seen). When the run starts,
+//! every entry whose value differs from the controller's is asked for; on
+//! every change of the file, every entry whose value differs from the
+//! file's previous version. Its changes go through the same checks, queue
+//! and records as the socket's (`source` "file"); a file that does not
+//! parse is a refusal record naming the file, and nothing of it is applied.
 
 use std::collections::HashMap;
 use std::io::{ErrorKind, Read, Write};
@@ -39,6 +49,19 @@ const MAX_LINE: usize = 4096;
 const MAX_CLIENTS: usize = 16;
 /// Changes queued for the loop at once.
 const QUEUE: usize = 64;
+/// The "client" of the parameter file's changes (socket clients count from 2).
+const FILE_CLIENT: u64 = 0;
+/// How often the parameter file is looked at.
+const FILE_POLL: std::time::Duration = std::time::Duration::from_millis(100);
+
+fn source(client: u64) -> String {
+    if client == FILE_CLIENT {
+        "file"
+    } else {
+        "socket"
+    }
+    .into()
+}
 
 #[derive(Debug, thiserror::Error)]
 pub enum LiveError {
@@ -56,6 +79,8 @@ pub enum LiveError {
         path: PathBuf,
         source: std::io::Error,
     },
+    #[error("parameter file {path}: {reason}")]
+    ParameterFile { path: PathBuf, reason: String },
     #[error("cannot start the control socket thread: {0}")]
     Thread(std::io::Error),
 }
@@ -82,6 +107,8 @@ pub struct ChangeRecord {
     pub received_cycle: u64,
     /// From the request's arrival to the loop's answer (ms).
     pub latency_ms: f64,
+    /// "socket" or "file" (the parameter file).
+    pub source: String,
 }
 
 impl ChangeRecord {
@@ -102,7 +129,10 @@ impl ChangeRecord {
 /// Where the server listens and logs.
 #[derive(Debug, Clone)]
 pub struct ServerOptions {
-    pub socket: PathBuf,
+    /// The control socket (None: only the parameter file).
+    pub socket: Option<PathBuf>,
+    /// The watched parameter file.
+    pub parameter_file: Option<PathBuf>,
     /// The parameter log (CSV); None: only the summary records changes.
     pub events: Option<PathBuf>,
     pub period_s: f64,
@@ -111,7 +141,7 @@ pub struct ServerOptions {
 
 /// The running server; `finish` stops it and returns every change.
 pub struct ControlServer {
-    pub socket: PathBuf,
+    pub socket: Option<PathBuf>,
     shutdown: Arc<AtomicBool>,
     thread: Option<JoinHandle<Vec<ChangeRecord>>>,
 }
@@ -125,7 +155,14 @@ impl ControlServer {
         o: &ServerOptions,
         current: HashMap<String, f64>,
     ) -> Result<(ControlServer, LoopSide), LiveError> {
-        let listener = bind(&o.socket)?;
+        let file = match &o.parameter_file {
+            Some(p) => Some(WatchedFile::open(p)?),
+            None => None,
+        };
+        let listener = match &o.socket {
+            Some(p) => Some(bind(p)?),
+            None => None,
+        };
         let events = match &o.events {
             Some(p) => Some(EventLog::create(p)?),
             None => None,
@@ -149,14 +186,18 @@ impl ControlServer {
             period: o.period_s,
             events,
             records: Vec::new(),
+            file: None,
         };
+        state.file = file;
         let stop = shutdown.clone();
         let socket = o.socket.clone();
         let thread = std::thread::Builder::new()
             .name("hw_adapter-control".into())
             .spawn(move || {
                 state.serve(&stop);
-                let _ = std::fs::remove_file(&socket);
+                if let Some(p) = socket {
+                    let _ = std::fs::remove_file(p);
+                }
                 state.records
             })
             .map_err(LiveError::Thread)?;
@@ -230,7 +271,7 @@ struct EventLog {
 
 impl EventLog {
     const HEADER: &'static str =
-        "cycle,time,name,requested,old,new,outcome,reason,received_cycle,latency_ms";
+        "cycle,time,name,requested,old,new,outcome,reason,received_cycle,latency_ms,source";
 
     fn create(path: &Path) -> Result<EventLog, LiveError> {
         let err = |source| LiveError::EventLog {
@@ -251,7 +292,7 @@ impl EventLog {
             return;
         }
         let line = format!(
-            "{},{},{},{},{},{},{},{},{},{}\n",
+            "{},{},{},{},{},{},{},{},{},{},{}\n",
             r.cycle,
             r.time,
             csv_text(&r.name),
@@ -261,7 +302,8 @@ impl EventLog {
             r.outcome,
             csv_text(&r.reason),
             r.received_cycle,
-            r.latency_ms
+            r.latency_ms,
+            r.source
         );
         if let Err(e) = self.file.write_all(line.as_bytes()) {
             // The summary still lists every change.
@@ -300,7 +342,7 @@ struct Pending {
 }
 
 struct Serving {
-    listener: UnixListener,
+    listener: Option<UnixListener>,
     clients: Vec<Client>,
     next_client: u64,
     tunables: Tunables,
@@ -313,6 +355,7 @@ struct Serving {
     period: f64,
     events: Option<EventLog>,
     records: Vec<ChangeRecord>,
+    file: Option<WatchedFile>,
 }
 
 impl Serving {
@@ -321,6 +364,7 @@ impl Serving {
             let stopping = stop.load(Ordering::Acquire);
             self.accept();
             self.read_clients();
+            self.watch_file();
             self.collect_answers(stopping);
             self.flush_clients();
             self.clients.retain(|c| !c.closed || !c.output.is_empty());
@@ -335,11 +379,15 @@ impl Serving {
     /// Sleeps until a client has something or, while changes are in
     /// flight, at most 1 ms (the loop's answers are polled).
     fn wait(&self) {
-        let mut fds = vec![libc::pollfd {
-            fd: self.listener.as_raw_fd(),
-            events: libc::POLLIN,
-            revents: 0,
-        }];
+        let mut fds: Vec<libc::pollfd> = self
+            .listener
+            .iter()
+            .map(|l| libc::pollfd {
+                fd: l.as_raw_fd(),
+                events: libc::POLLIN,
+                revents: 0,
+            })
+            .collect();
         for c in &self.clients {
             let mut events = libc::POLLIN;
             if !c.output.is_empty() {
@@ -358,8 +406,11 @@ impl Serving {
     }
 
     fn accept(&mut self) {
+        let Some(listener) = &self.listener else {
+            return;
+        };
         loop {
-            match self.listener.accept() {
+            match listener.accept() {
                 Ok((mut stream, _)) => {
                     if self.clients.len() >= MAX_CLIENTS || stream.set_nonblocking(true).is_err() {
                         let _ = stream.write_all(b"error: too many clients\n");
@@ -482,6 +533,7 @@ impl Serving {
                 reason,
                 received_cycle: cycle,
                 latency_ms: received.elapsed().as_secs_f64() * 1e3,
+                source: source(client),
             };
             me.record(client, r);
         };
@@ -544,6 +596,7 @@ impl Serving {
                 reason: "the run ended before the change was applied".into(),
                 received_cycle: p.received_cycle,
                 latency_ms: p.received.elapsed().as_secs_f64() * 1e3,
+                source: source(p.client),
             };
             self.record(p.client, r);
         }
@@ -576,16 +629,71 @@ impl Serving {
             reason,
             received_cycle: a.request.received_cycle,
             latency_ms: p.received.elapsed().as_secs_f64() * 1e3,
+            source: source(p.client),
         };
         self.record(p.client, r);
     }
 
-    fn record(&mut self, client: u64, r: ChangeRecord) {
+    fn record(&mut self, client: u64, mut r: ChangeRecord) {
+        // One answer line, one CSV row: a multi-line message (a TOML parse
+        // error) is put on one line.
+        for text in [&mut r.reason, &mut r.requested] {
+            if text.contains(['\n', '\r']) {
+                *text = text.split_whitespace().collect::<Vec<_>>().join(" ");
+            }
+        }
         self.reply(client, &r.answer_line());
         if let Some(e) = self.events.as_mut() {
             e.write(&r);
         }
         self.records.push(r);
+    }
+
+    /// Asks for what changed in the parameter file (at the first look:
+    /// what differs from the controller's values).
+    fn watch_file(&mut self) {
+        let Some(file) = self.file.as_mut() else {
+            return;
+        };
+        let first = file.last.is_none();
+        let path = file.path.display().to_string();
+        let entries = match file.look() {
+            None => return,
+            Some(Ok(e)) => e,
+            Some(Err(reason)) => {
+                let (cycle, time) = self.now();
+                let r = ChangeRecord {
+                    cycle,
+                    time,
+                    name: "parameter_file".into(),
+                    requested: path,
+                    old: f64::NAN,
+                    new: f64::NAN,
+                    outcome: "refused".into(),
+                    reason: format!("{reason}; nothing of this version is applied"),
+                    received_cycle: cycle,
+                    latency_ms: 0.0,
+                    source: source(FILE_CLIENT),
+                };
+                eprintln!(
+                    "hw_adapter: warning: parameter file {}: {}",
+                    r.requested, r.reason
+                );
+                return self.record(FILE_CLIENT, r);
+            }
+        };
+        for (name, text) in entries {
+            if first {
+                let same = match (self.tunables.check(&name, &text), self.current.get(&name)) {
+                    (Ok(c), Some(v)) => c.value == *v,
+                    _ => false,
+                };
+                if same {
+                    continue;
+                }
+            }
+            self.set(FILE_CLIENT, &name, &text);
+        }
     }
 
     fn flush_clients(&mut self) {
@@ -609,4 +717,95 @@ impl Serving {
             }
         }
     }
+}
+
+/// The watched parameter file and its last version.
+struct WatchedFile {
+    path: PathBuf,
+    /// Modification time (ns), size and inode of the version last read.
+    stamp: Option<(i128, u64, u64)>,
+    /// Its entries as text (None before the first look).
+    last: Option<HashMap<String, String>>,
+    next_look: Instant,
+}
+
+impl WatchedFile {
+    /// The file must exist and parse when the run starts (a typo in its
+    /// name or its syntax stops the start, before anything is energised).
+    fn open(path: &Path) -> Result<WatchedFile, LiveError> {
+        let err = |reason: String| LiveError::ParameterFile {
+            path: path.into(),
+            reason,
+        };
+        let text = std::fs::read_to_string(path).map_err(|e| err(e.to_string()))?;
+        parse_entries(&text).map_err(err)?;
+        Ok(WatchedFile {
+            path: path.into(),
+            stamp: None,
+            last: None,
+            next_look: Instant::now(),
+        })
+    }
+
+    fn stamp(&self) -> Option<(i128, u64, u64)> {
+        use std::os::unix::fs::MetadataExt;
+        let m = std::fs::metadata(&self.path).ok()?;
+        let mtime = i128::from(m.mtime()) * 1_000_000_000 + i128::from(m.mtime_nsec());
+        Some((mtime, m.size(), m.ino()))
+    }
+
+    /// None: not time to look, or unchanged. Some(Ok): the entries that
+    /// differ from the previous version (all of them at the first look),
+    /// by name. Some(Err): this version does not parse.
+    fn look(&mut self) -> Option<Result<Vec<(String, String)>, String>> {
+        let now = Instant::now();
+        if now < self.next_look {
+            return None;
+        }
+        self.next_look = now + FILE_POLL;
+        let stamp = self.stamp();
+        if stamp.is_none() || stamp == self.stamp {
+            return None;
+        }
+        self.stamp = stamp;
+        let text = match std::fs::read_to_string(&self.path) {
+            Ok(t) => t,
+            Err(e) => return Some(Err(e.to_string())),
+        };
+        let entries = match parse_entries(&text) {
+            Ok(e) => e,
+            Err(reason) => return Some(Err(reason)),
+        };
+        let previous = self.last.take().unwrap_or_default();
+        let changed = entries
+            .iter()
+            .filter(|(n, v)| previous.get(n) != Some(v))
+            .cloned()
+            .collect();
+        self.last = Some(entries.into_iter().collect());
+        Some(Ok(changed))
+    }
+}
+
+/// `NAME = value` pairs of a TOML table, values as the socket's text.
+fn parse_entries(text: &str) -> Result<Vec<(String, String)>, String> {
+    let table: toml::Table = text.parse().map_err(|e: toml::de::Error| e.to_string())?;
+    table
+        .into_iter()
+        .map(|(name, v)| {
+            let text = match &v {
+                toml::Value::Float(x) => x.to_string(),
+                toml::Value::Integer(i) => i.to_string(),
+                toml::Value::Boolean(b) => b.to_string(),
+                toml::Value::String(s) => s.clone(),
+                other => {
+                    return Err(format!(
+                        "`{name}`: a {}, expected a number, a boolean or a word",
+                        other.type_str()
+                    ))
+                }
+            };
+            Ok((name, text))
+        })
+        .collect()
 }
