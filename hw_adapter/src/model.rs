@@ -45,6 +45,14 @@ pub enum ModelError {
         name: String,
         reason: String,
     },
+    /// The sim's system (its wiring, parameters or a step of the master).
+    #[error("sim: {0}")]
+    System(Box<cosim::CosimError>),
+    #[error("{model}: {source}")]
+    Component {
+        model: String,
+        source: Box<cosim::ComponentError>,
+    },
     #[error("{model}: doStep at t = {time} s: {reason}")]
     Step {
         model: String,

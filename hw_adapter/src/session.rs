@@ -108,13 +108,10 @@ pub fn open_backend(cfg: &Config) -> Result<Box<dyn Backend>, SessionError> {
                     name: "[sim] section".into(),
                 }));
             };
-            let plant =
-                FmuModel::open(&cfg.resolve(&s.plant_fmu), "robot").map_err(SessionError::Sim)?;
-            let leg = FmuModel::open(&cfg.resolve(&s.leg_fmu), "leg").map_err(SessionError::Sim)?;
             let plant_parameters = plant_parameters(cfg, s)?;
-            let sim = Sim::new(
-                Box::new(plant),
-                Box::new(leg),
+            let sim = Sim::open(
+                &cfg.resolve(&s.plant_fmu),
+                &cfg.resolve(&s.leg_fmu),
                 &plant_parameters,
                 &s.leg_parameters,
                 cfg.drives.newton_per_volt,

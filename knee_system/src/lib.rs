@@ -44,38 +44,84 @@ const WRENCH: [&str; 4] = ["Fx", "Fz", "My", "Mz"];
 /// gain per actuator (the controller's `forcePerVolt1..4`).
 pub fn connections(force_per_volt: [f64; 4]) -> Vec<Link> {
     let mut c = Vec::new();
-    let mut link = |from: (&str, String), to: (&str, String), factor| {
-        c.push(Link::new((from.0, &from.1), (to.0, &to.1), factor));
-    };
-    for i in 1..=4 {
-        let q = format!("q{i}_c");
-        link(("robot", q.clone()), ("controller", q), None);
+    for v in sensor_outputs() {
+        c.push(Link::new(("robot", &v), ("controller", &v), None));
     }
-    for p in POSE {
-        let v = format!("{p}_c");
-        link(("robot", v.clone()), ("controller", v), None);
-    }
-    for w in WRENCH {
-        let v = format!("{w}_c");
-        link(("robot", v.clone()), ("controller", v), None);
-    }
-    for (i, gain) in (1..=4).zip(force_per_volt) {
-        link(
-            ("controller", format!("u{i}")),
-            ("robot", format!("tau{i}")),
+    for ((i, tau), gain) in (1..=4).zip(drive_inputs()).zip(force_per_volt) {
+        c.push(Link::new(
+            ("controller", &format!("u{i}")),
+            ("robot", &tau),
             Some(gain),
-        );
+        ));
     }
+    c.extend(plant_connections());
+    c
+}
+
+/// The robot's measured signals, the controller's sensor inputs of the
+/// same names: actuator lengths `q1_c..q4_c`, pose `x_c, z_c, theta_c,
+/// psi_c`, wrench `Fx_c, Fz_c, My_c, Mz_c`.
+pub fn sensor_outputs() -> [String; 12] {
+    let mut names = (1..=4)
+        .map(|i| format!("q{i}_c"))
+        .chain(POSE.iter().map(|p| format!("{p}_c")))
+        .chain(WRENCH.iter().map(|w| format!("{w}_c")));
+    std::array::from_fn(|_| names.next().unwrap_or_default())
+}
+
+/// The robot's actuator force inputs `tau1..tau4` (N), which the
+/// controller's drive voltages feed through the amplifiers' gain.
+pub fn drive_inputs() -> [String; 4] {
+    std::array::from_fn(|i| format!("tau{}", i + 1))
+}
+
+/// The connections between robot and leg: the robot's true pose and
+/// velocity to the leg, the leg's wrench back to the robot.
+pub fn plant_connections() -> Vec<Link> {
+    let mut c = Vec::new();
     for p in POSE {
-        link(("robot", p.to_string()), ("leg", p.to_string()), None);
+        c.push(Link::new(("robot", p), ("leg", p), None));
         let v = format!("{p}_dot");
-        link(("robot", v.clone()), ("leg", v), None);
+        c.push(Link::new(("robot", &v), ("leg", &v), None));
     }
     for w in WRENCH {
         let v = format!("{w}_ext");
-        link(("leg", v.clone()), ("robot", v), None);
+        c.push(Link::new(("leg", &v), ("robot", &v), None));
     }
     c
+}
+
+/// The plant side of the loop: robot and leg and the connections between
+/// them ([`plant_connections`]), with the robot's drive forces `tau1..4`
+/// and its sensor outputs left open for a controller outside the system
+/// (`hw_adapter`'s `sim` backend), each component's model from `resolve`
+/// (an FMU, or [`in_process_model`]).
+pub fn plant_system(
+    resolve: &mut dyn FnMut(&cosim::ssp::Component) -> Result<Arc<dyn ComponentModel>>,
+) -> Result<SystemSpec> {
+    let description = SystemDescription {
+        name: "knee_plant".into(),
+        description: "The 3UPS+RPU knee rehabilitation robot with a simulated patient".into(),
+        components: COMPONENTS
+            .iter()
+            .filter(|(name, _)| *name != "controller")
+            .map(|(name, fmu)| ComponentDecl {
+                name: name.to_string(),
+                fmu_file: format!("{fmu}.fmu"),
+            })
+            .collect(),
+        links: plant_connections(),
+        component_steps: Vec::new(),
+        start_time: 0.0,
+        stop_time: STOP_TIME,
+    };
+    let ssd = cosim::ssp::parse(
+        &description.ssd_text(),
+        Path::new("in-process:knee_plant.ssd"),
+        Path::new(""),
+        Path::new("in-process:knee_plant.ssp"),
+    )?;
+    SystemSpec::from_ssd_with(&ssd, resolve)
 }
 
 /// The system: the controller stepped at `controller_step`, plant and leg
