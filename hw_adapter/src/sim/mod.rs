@@ -235,7 +235,7 @@ impl Sim {
     fn output(&self, at: (usize, usize)) -> f64 {
         self.master
             .value(at.0, at.1)
-            .map_or(f64::NAN, cosim::Cell::as_f64)
+            .map_or(f64::NAN, |c| c.as_f64())
     }
 }
 
