@@ -229,12 +229,16 @@ impl Signals {
 
     /// Slot `s` into `cell`, reusing a string's or binary's buffer the
     /// cell already has (recording allocates nothing per row).
+    #[inline]
     fn cell_into(&self, s: Slot, cell: &mut Cell) {
-        match (s.kind, &self.other.get(s.index), &mut *cell) {
-            (Kind::Other, Some(Value::String(t)), Cell::String(c)) => c.clone_from(t),
-            (Kind::Other, Some(Value::Binary(b)), Cell::Binary(c)) => c.clone_from(b),
-            _ => *cell = self.cell(s),
+        if s.kind == Kind::Other {
+            match (&self.other[s.index], &mut *cell) {
+                (Value::String(t), Cell::String(c)) => return c.clone_from(t),
+                (Value::Binary(b), Cell::Binary(c)) => return c.clone_from(b),
+                _ => {}
+            }
         }
+        *cell = self.cell(s);
     }
 
     fn value(&self, s: Slot) -> Value {
