@@ -4,7 +4,8 @@
 //! as CSV, each tool started as its own process and timed from outside:
 //!
 //! 1. `harness run chain.ssp --output chain.csv` (streamed CSV), supervised
-//!    (the default) and `--in-process`,
+//!    (the default) and `--in-process`, alternating, ten times as often as
+//!    the others (best and median),
 //! 2. FMPy's `fmpy.ssp.simulate_ssp` plus `fmpy.util.write_csv`,
 //! 3. libcosim (libcosimpy) `from_ssp_file` with its file observer (a CSV per
 //!    component with every variable, every step),
@@ -130,7 +131,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let script = root.join("cosim/bench/process_chain.py");
     let csv = dir.join("harness.csv");
     let mut best = [f64::INFINITY; 3];
-    let mut in_process = f64::INFINITY;
+    // harness's two modes are cheap: run 10 times as often, alternating,
+    // for a supervision cost above the machine's noise.
+    let (mut supervised, mut in_process) = (Vec::new(), Vec::new());
     let mut startup = [f64::INFINITY; 2];
     let harness_run = |extra: &[&str]| {
         let mut c = Command::new(&harness);
@@ -152,8 +155,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     for _ in 0..repeat {
         // Supervised (the default: the simulation in a child process) and
         // in this process, one after the other under the same load.
-        best[0] = best[0].min(timed(&mut harness_run(&[]))?);
-        in_process = in_process.min(timed(&mut harness_run(&["--in-process"]))?);
+        for _ in 0..10 {
+            supervised.push(timed(&mut harness_run(&[]))?);
+            in_process.push(timed(&mut harness_run(&["--in-process"]))?);
+        }
         best[1] = best[1].min(timed(
             Command::new(&python)
                 .arg(&script)
@@ -179,9 +184,16 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             "import libcosimpy.CosimExecution, libcosimpy.CosimObserver",
         ]))?);
     }
+    let median = |v: &mut Vec<f64>| {
+        v.sort_by(f64::total_cmp);
+        v[v.len() / 2]
+    };
+    let (sup_median, inp_median) = (median(&mut supervised), median(&mut in_process));
+    best[0] = supervised[0];
+    let in_process_best = in_process[0];
     let rows = std::fs::read_to_string(&csv)?.lines().count() - 1;
     assert_eq!(rows as u64, STEPS + 1, "harness wrote every step");
-    println!("chain: CSource2 + 3 CFeedthrough2 (FMI 2), {STEPS} steps of 1 ms, CSV of every step; whole process, best of {repeat}");
+    println!("chain: CSource2 + 3 CFeedthrough2 (FMI 2), {STEPS} steps of 1 ms, CSV of every step; whole process, best of {repeat} (harness: of {})", supervised.len());
     println!("| tool | wall time | per step | interpreter + imports |");
     println!("|---|---|---|---|");
     let row = |name: &str, w: f64, s: Option<f64>| {
@@ -196,7 +208,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         best[0],
         None,
     );
-    row("harness run --in-process", in_process, None);
+    row("harness run --in-process", in_process_best, None);
     row("FMPy simulate_ssp + write_csv", best[1], Some(startup[0]));
     row(
         "libcosim from_ssp_file + file observer",
@@ -204,9 +216,14 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         Some(startup[1]),
     );
     println!(
-        "supervision costs {:.1} ms per run ({:+.1} %)",
-        (best[0] - in_process) * 1e3,
-        (best[0] / in_process - 1.0) * 100.0
+        "supervision ({} runs each, alternating): best {:+.1} ms ({:+.1} %), median {:.3} s vs {:.3} s ({:+.1} ms, {:+.1} %)",
+        supervised.len(),
+        (best[0] - in_process_best) * 1e3,
+        (best[0] / in_process_best - 1.0) * 100.0,
+        sup_median,
+        inp_median,
+        (sup_median - inp_median) * 1e3,
+        (sup_median / inp_median - 1.0) * 100.0
     );
     println!(
         "harness is {:.0}x faster than FMPy and {:.1}x faster than libcosim, whole process",
