@@ -206,3 +206,69 @@ fn a_run_that_completes_is_the_same_supervised_and_in_process() {
     assert_eq!(a.stderr, b.stderr);
     assert!(String::from_utf8_lossy(&a.stderr).contains("failing on purpose"));
 }
+
+#[cfg(target_os = "linux")]
+#[test]
+fn a_hung_fmu_is_ended_by_a_second_sigint_and_its_rows_are_kept() {
+    use std::time::Duration;
+    let dir = common::temp_dir("supervised_hang");
+    let out = dir.join("hang.csv");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_harness"))
+        .arg("run")
+        .arg(common::fmu("CCrash2"))
+        .args(["--stop-time", "100", "--step", "0.001"])
+        .args(["--set", "crash_time=0.5", "--set", "how=4", "--output"])
+        .arg(&out)
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let kill = |pid: u32| {
+        let st = Command::new("kill")
+            .args(["-INT", &pid.to_string()])
+            .status()
+            .unwrap();
+        assert!(st.success());
+    };
+    let pid = child.id();
+    // Until the simulation process sleeps in the FMU's pause() (state S
+    // several times in a row), however loaded the machine is.
+    let state = || -> Option<char> {
+        let kids = std::fs::read_to_string(format!("/proc/{pid}/task/{pid}/children")).ok()?;
+        let kid = kids.split_whitespace().next()?.to_string();
+        let stat = std::fs::read_to_string(format!("/proc/{kid}/stat")).ok()?;
+        stat.rsplit(')')
+            .next()?
+            .split_whitespace()
+            .next()?
+            .chars()
+            .next()
+    };
+    let mut asleep = 0;
+    for _ in 0..400 {
+        asleep = if state() == Some('S') { asleep + 1 } else { 0 };
+        if asleep == 4 {
+            break;
+        }
+        std::thread::sleep(Duration::from_millis(25));
+    }
+    assert_eq!(asleep, 4, "the simulation process never waited in the FMU");
+    kill(pid);
+    // The FMU does not return, so the first SIGINT cannot stop the run at a
+    // communication point: the command is still there.
+    std::thread::sleep(Duration::from_millis(500));
+    assert!(
+        child.try_wait().unwrap().is_none(),
+        "ended at the first SIGINT"
+    );
+    kill(pid);
+    let o = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(!o.status.success(), "{err}");
+    assert!(err.contains("was killed at the second SIGINT"), "{err}");
+    assert!(
+        err.contains("had not returned to the master since the first SIGINT"),
+        "{err}"
+    );
+    assert!(err.contains("the 501 rows up to t = 0.5 s"), "{err}");
+    check_rows(&std::fs::read_to_string(&out).unwrap(), 501);
+}

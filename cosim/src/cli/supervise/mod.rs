@@ -448,7 +448,10 @@ fn died(
             format!("{who} crashed{in_function} (`--in-process` under a debugger shows where)")
         }
         Death::Exit(code) => format!("exit({code}) was called inside {who}{in_function}"),
-        Death::SecondInterrupt(_) => "the run was cut short".to_string(),
+        Death::SecondInterrupt(sig) => format!(
+            "{who} had not returned to the master since the first {}",
+            signal_name(sig).0
+        ),
     };
     let phase = ledger.phase();
     let (rows, last) = (ledger.rows(), ledger.last_time());
