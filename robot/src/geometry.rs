@@ -192,7 +192,9 @@ impl Limits {
     }
 
     /// The first actuator (1-based in the error) whose length in `q` is
-    /// outside its stroke; NaN is outside.
+    /// outside its stroke; NaN is outside. (Inline: the controller checks
+    /// the limits every cycle.)
+    #[inline]
     pub fn check_actuators(&self, q: &Joints) -> Result<(), LimitViolation> {
         for (i, range) in self.actuators().iter().enumerate() {
             let q = q[i];
