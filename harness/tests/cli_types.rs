@@ -243,8 +243,8 @@ fn info_shows_every_type_and_start_exactly() {
         (
             "CArrays3",
             &[
-                "Float64[vr1]",
-                "Float64[vr1,vr1]",
+                "Float64[n]",
+                "Float64[n,n]",
                 "Int32[2,3]",
                 "UInt64[2]",
                 "18446744073709551615",

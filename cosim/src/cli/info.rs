@@ -133,11 +133,6 @@ fn describe(out: &mut String, model: &dyn ComponentModel) {
         let _ = writeln!(out, "  {:<20} {}", "Tolerance", show(de.tolerance));
     }
     let _ = writeln!(out, "\nVariables\n");
-    let _ = writeln!(
-        out,
-        "  {:<28} {:<10} {:<20} {:<11} {:<10} {:<14} {:<8} Description",
-        "Name", "Type", "Causality", "Variability", "Initial", "Start", "Unit"
-    );
     // Aliases: FMI 3 <Alias> elements, FMI 2 variables sharing a value
     // reference and type with an earlier one.
     let mut first_of = std::collections::HashMap::new();
@@ -145,51 +140,104 @@ fn describe(out: &mut String, model: &dyn ComponentModel) {
         let kind = (v.value_reference, v.var_type);
         first_of.entry(kind).or_insert(v.name.as_str());
     }
-    for v in &md.variables {
-        let of = v.alias_of.as_deref().or_else(|| {
-            first_of
-                .get(&(v.value_reference, v.var_type))
-                .copied()
-                .filter(|n| *n != v.name)
-        });
-        let alias = of.map_or(String::new(), |o| format!(" (alias of {o})"));
-        let dims: Vec<String> = v
-            .dimensions
+    // A dimension given by a variable shows that variable's name (`[n,n]`).
+    let name_of_vr = |vr: u32| {
+        md.variables
             .iter()
-            .map(|d| match d {
-                fmi_import::model_description::Dimension::Fixed(n) => n.to_string(),
-                fmi_import::model_description::Dimension::Variable(vr) => format!("vr{vr}"),
-            })
-            .collect();
-        let type_name = if dims.is_empty() {
-            v.var_type.xml_name(md.fmi_version).to_string()
-        } else {
-            format!(
-                "{}[{}]",
-                v.var_type.xml_name(md.fmi_version),
-                dims.join(",")
-            )
-        };
-        // A scalar number's start is shown whole (a UInt64 has 20 digits);
-        // long strings, binaries and array starts are shortened.
-        let start = v.start.clone().unwrap_or_default();
-        let whole = !v.is_array && (v.var_type.is_real() || v.var_type.is_integer());
-        let start = if !whole && start.chars().count() > 14 {
-            format!("{}…", start.chars().take(13).collect::<String>())
-        } else {
-            start
-        };
-        let _ = writeln!(
+            .find(|p| p.value_reference == vr && p.alias_of.is_none())
+            .map_or_else(|| format!("vr{vr}"), |p| p.name.clone())
+    };
+    let rows: Vec<[String; 8]> = md
+        .variables
+        .iter()
+        .map(|v| {
+            let of = v.alias_of.as_deref().or_else(|| {
+                first_of
+                    .get(&(v.value_reference, v.var_type))
+                    .copied()
+                    .filter(|n| *n != v.name)
+            });
+            let alias = of.map_or(String::new(), |o| format!(" (alias of {o})"));
+            let dims: Vec<String> = v
+                .dimensions
+                .iter()
+                .map(|d| match d {
+                    fmi_import::model_description::Dimension::Fixed(n) => n.to_string(),
+                    fmi_import::model_description::Dimension::Variable(vr) => name_of_vr(*vr),
+                })
+                .collect();
+            let type_name = if dims.is_empty() {
+                v.var_type.xml_name(md.fmi_version).to_string()
+            } else {
+                format!(
+                    "{}[{}]",
+                    v.var_type.xml_name(md.fmi_version),
+                    dims.join(",")
+                )
+            };
+            // A scalar number's start is shown whole (a UInt64 has 20
+            // digits); long strings, binaries and array starts are shortened.
+            let start = v.start.clone().unwrap_or_default();
+            let whole = !v.is_array && (v.var_type.is_real() || v.var_type.is_integer());
+            let start = if !whole && start.chars().count() > 14 {
+                format!("{}…", start.chars().take(13).collect::<String>())
+            } else {
+                start
+            };
+            [
+                v.name.clone(),
+                type_name,
+                v.causality.as_str().to_string(),
+                v.variability.as_str().to_string(),
+                v.initial.map(|i| i.as_str()).unwrap_or("").to_string(),
+                start,
+                v.unit.clone().unwrap_or_default(),
+                v.description.clone().unwrap_or_default() + &alias,
+            ]
+        })
+        .collect();
+    // Columns as wide as their widest entry (at least as the header's).
+    let header = [
+        "Name",
+        "Type",
+        "Causality",
+        "Variability",
+        "Initial",
+        "Start",
+        "Unit",
+        "Description",
+    ];
+    let minimum = [28, 10, 20, 11, 10, 14, 8, 0];
+    let width: Vec<usize> = (0..7)
+        .map(|k| {
+            rows.iter()
+                .map(|r| r[k].chars().count())
+                .chain([minimum[k], header[k].len()])
+                .max()
+                .unwrap_or(0)
+        })
+        .collect();
+    let line = |out: &mut String, cells: [&str; 8]| {
+        out.push(' ');
+        for (k, c) in cells.iter().enumerate().take(7) {
+            let _ = write!(out, " {c:<w$}", w = width[k]);
+        }
+        let _ = writeln!(out, " {}", cells[7]);
+    };
+    line(out, header);
+    for r in &rows {
+        line(
             out,
-            "  {:<28} {:<10} {:<20} {:<11} {:<10} {:<14} {:<8} {}",
-            v.name,
-            type_name,
-            v.causality.as_str(),
-            v.variability.as_str(),
-            v.initial.map(|i| i.as_str()).unwrap_or(""),
-            start,
-            v.unit.clone().unwrap_or_default(),
-            v.description.clone().unwrap_or_default() + &alias
+            [
+                r[0].as_str(),
+                r[1].as_str(),
+                r[2].as_str(),
+                r[3].as_str(),
+                r[4].as_str(),
+                r[5].as_str(),
+                r[6].as_str(),
+                r[7].as_str(),
+            ],
         );
     }
 }
