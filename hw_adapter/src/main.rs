@@ -256,14 +256,10 @@ fn run(
         }
     };
     let mut cfg = cfg;
-    if let Some(p) = control_socket {
-        cfg.control.socket = Some(p);
-        cfg.control.enabled = true;
-    }
-    if let Some(p) = parameter_file {
-        cfg.control.parameter_file = Some(p);
-        cfg.control.enabled = true;
-    }
+    // A path given on the command line asks for live changes.
+    cfg.control.enabled |= control_socket.is_some() || parameter_file.is_some();
+    cfg.control.socket = control_socket.or(cfg.control.socket);
+    cfg.control.parameter_file = parameter_file.or(cfg.control.parameter_file);
     if duration.is_some_and(|d| !d.is_finite() || d <= 0.0) {
         eprintln!("hw_adapter: error: --duration must be positive");
         return ExitCode::FAILURE;

@@ -256,40 +256,34 @@ pub fn run_live(
     } else {
         None
     };
-    let mut log = match log_path {
-        Some(p) => match CsvLog::create(
-            p,
-            &columns,
-            Duration::from_secs_f64(cfg.log.flush_interval_s),
-        ) {
-            Ok(l) => Some(l),
-            Err(e) => {
-                if let Some(w) = watchdog {
-                    w.finish();
-                }
-                return Err(RunError::Log(e));
+    // The log, then the control socket; if either fails nothing runs.
+    let opened = (|| -> Result<_, RunError> {
+        let log = match log_path {
+            Some(p) => Some(CsvLog::create(
+                p,
+                &columns,
+                Duration::from_secs_f64(cfg.log.flush_interval_s),
+            )?),
+            None => None,
+        };
+        let server = match control {
+            Some(o) => {
+                let current =
+                    live::parameter_values(&controller.log_columns(), controller.log_values());
+                Some(ControlServer::start(o, current)?)
             }
-        },
-        None => None,
-    };
-    let mut server = match control {
-        Some(o) => {
-            let current =
-                live::parameter_values(&controller.log_columns(), controller.log_values());
-            match ControlServer::start(o, current) {
-                Ok(s) => Some(s),
-                Err(e) => {
-                    if let Some(w) = watchdog {
-                        w.finish();
-                    }
-                    if let Some(l) = log {
-                        let _ = l.finish();
-                    }
-                    return Err(RunError::Control(e));
-                }
+            None => None,
+        };
+        Ok((log, server))
+    })();
+    let (mut log, mut server) = match opened {
+        Ok(opened) => opened,
+        Err(e) => {
+            if let Some(w) = watchdog {
+                w.finish();
             }
+            return Err(e);
         }
-        None => None,
     };
     let mut live = server.as_mut().map(|(_, side)| side);
     let stop_signal = || {

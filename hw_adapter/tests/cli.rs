@@ -13,15 +13,9 @@ use common::{daq_lock, fake_biodaq, free_udp_port, Log};
 
 const BIN: &str = env!("CARGO_BIN_EXE_hw_adapter");
 
-/// The packaged controller; the test command builds dist/ with `cargo xtask dist` first.
+/// The packaged controller FMU from dist/.
 fn controller_fmu() -> PathBuf {
-    let p = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../dist/fmi2/AdmittanceController.fmu");
-    assert!(
-        p.exists(),
-        "{} is missing: run `cargo xtask dist` before these tests",
-        p.display()
-    );
-    p
+    common::dist("AdmittanceController.fmu")
 }
 
 fn config(dir: &Path, library: &str, natnet: u16, netft: u16, fmu: &Path) -> PathBuf {

@@ -19,10 +19,11 @@ use std::process::{Child, Command, Stdio};
 use std::sync::{Mutex, MutexGuard, OnceLock};
 use std::time::{Duration, Instant, SystemTime, UNIX_EPOCH};
 
-use common::{fake_biodaq, free_udp_port, Log, NPV, Q_NEUTRAL};
+use common::{free_udp_port, Log, RobotConfigText, NPV};
 
 const BIN: &str = env!("CARGO_BIN_EXE_hw_adapter");
-const PERIOD: f64 = 0.01;
+/// The loop period of the shared robot config.
+const PERIOD: f64 = common::PERIOD_S;
 const DEADLINE: f64 = 0.05;
 /// The doStep that misbehaves, and the log row of its cycle.
 const AT_STEP: usize = 300;
@@ -193,74 +194,32 @@ impl Drop for Sensors {
 /// `fmu`; `extra` is appended (more sections), `parameters` go into
 /// [controller.parameters].
 fn config(name: &str, s: &Sensors, fmu: &Path, parameters: &str, extra: &str) -> PathBuf {
-    let text = format!(
-        r#"
-[loop]
-period_s = {PERIOD}
-# SCHED_FIFO where this machine grants it (the controller host runs one
-# priority below): other work on a loaded test machine then does not make
-# the loop or the host late. Best effort otherwise.
-fifo_priority = 80
-lock_memory = false
-[controller]
-fmu = "{fmu}"
-# Five periods, not the default one: this test machine is a VM whose vCPUs
-# stall for milliseconds even under SCHED_FIFO, which must not read as a
-# hang of a controller that answers in microseconds.
-step_deadline_s = {DEADLINE}
-[controller.parameters]
-{parameters}
-[io]
-backend = "robot"
-[daqnavi]
-library = "{lib}"
-counter_device = "PCI-1784,BID#0"
-ao_device = "PCI-1720,BID#0"
-counter_channels = [0, 1, 2, 3]
-ao_channels = [0, 1, 2, 3]
-metres_per_count = [2e-5, 2e-5, 2e-5, 2.325e-6]
-home_m = [{q0}, {q1}, {q2}, {q3}]
-[natnet]
-server = "127.0.0.1"
-command_port = {np}
-version = "4.1"
-fixed_body_id = 1
-mobile_body_id = 2
-# Generous sensor watchdogs: the loopback servers run under SCHED_OTHER on a
-# loaded two-core machine (and a spinning controller holds a core at
-# SCHED_FIFO until its deadline); these tests are about the controller.
-max_age_s = 0.5
-[netft]
-address = "127.0.0.1"
-port = {fp}
-counts_per_force = 1000000.0
-counts_per_torque = 1000000.0
-max_age_s = 0.5
-max_sequence_gap = 100
-[drives]
-newton_per_volt = [28.4628, 28.4628, 28.4628, 246.6779]
-[safety]
-voltage_limit = 9.51
-voltage_rate_limit = 500.0
-wrench_limit = [300.0, 500.0, 60.0, 60.0]
-q_min = [0.6537, 0.6474, 0.6502, 0.549]
-q_max = [0.9337, 0.9274, 0.9302, 0.829]
-encoder_max_step = [0.005, 0.005, 0.005, 0.005]
-hold_kp = [27394.2, 27394.2, 27394.2, 255168.2]
-hold_kd = [109.75, 109.75, 109.75, 17927.45]
-[watchdog]
-timeout_s = 0.1
-{extra}
-"#,
-        fmu = fmu.display(),
-        lib = fake_biodaq().display(),
-        np = s.natnet_port,
-        fp = s.netft_port,
-        q0 = Q_NEUTRAL[0],
-        q1 = Q_NEUTRAL[1],
-        q2 = Q_NEUTRAL[2],
-        q3 = Q_NEUTRAL[3],
+    // The step deadline is five periods, not the default one: this test
+    // machine is a VM whose vCPUs stall for milliseconds even under
+    // SCHED_FIFO, which must not read as a hang of a controller that
+    // answers in microseconds.
+    let controller = format!(
+        "fmu = \"{}\"\nstep_deadline_s = {DEADLINE}\n[controller.parameters]\n{parameters}",
+        fmu.display()
     );
+    let extra = format!("[watchdog]\ntimeout_s = 0.1\n{extra}");
+    let text = RobotConfigText {
+        natnet_port: s.natnet_port,
+        netft_port: s.netft_port,
+        // SCHED_FIFO where this machine grants it (the controller host runs
+        // one priority below): other work on a loaded test machine then
+        // does not make the loop or the host late. Best effort otherwise.
+        fifo_priority: 80,
+        controller: &controller,
+        // Generous sensor watchdogs: the loopback servers run under
+        // SCHED_OTHER on a loaded two-core machine (and a spinning
+        // controller holds a core at SCHED_FIFO until its deadline); these
+        // tests are about the controller.
+        sensor_max_age_s: 0.5,
+        max_sequence_gap: 100,
+        extra: &extra,
+    }
+    .text();
     std::fs::create_dir_all(tmp()).unwrap();
     let p = tmp().join(format!("{name}.toml"));
     std::fs::write(&p, text).unwrap();

@@ -6,24 +6,11 @@ mod common;
 
 use std::path::PathBuf;
 
-use common::{daq_lock, loopback_robot, run_for, scratch, Log, RigOptions};
+use common::{daq_lock, dist, loopback_robot, run_for, scratch, Log, RigOptions};
 use hw_adapter::config::Config;
 use hw_adapter::controller::Controller;
 use hw_adapter::fmu::FmuModel;
 use hw_adapter::runner::{self, NoHook};
-
-/// A packaged FMU; the test command builds dist/ with `cargo xtask dist` first.
-fn dist(name: &str) -> PathBuf {
-    let p = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../dist/fmi2")
-        .join(name);
-    assert!(
-        p.exists(),
-        "{} is missing: run `cargo xtask dist` before these tests",
-        p.display()
-    );
-    p
-}
 
 #[test]
 fn controller_fmu_runs_live_on_the_loopback_robot() {

@@ -12,41 +12,15 @@ use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
-use common::{daq_lock, free_udp_port, loopback_robot, run_for, scratch, Log, RigOptions, NPV};
+use common::{
+    daq_lock, free_udp_port, hosted_config, loopback_robot, run_for, scratch, Log, RigOptions, NPV,
+};
 use hw_adapter::config::Config;
 use hw_adapter::isolation::{ControllerLink, Hosted};
 use hw_adapter::live::{ChangeRecord, Client, ServerOptions};
 use hw_adapter::runner::{self, NoHook, Summary};
 
 const PERIOD: f64 = 0.01;
-
-fn dist(name: &str) -> PathBuf {
-    let p = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../dist/fmi2")
-        .join(name);
-    assert!(
-        p.exists(),
-        "{} is missing: run `cargo xtask dist` before these tests",
-        p.display()
-    );
-    p
-}
-
-/// The loopback robot's config pointed at the real controller FMU (the
-/// host process reads the file), with `extra` appended.
-fn hosted_config(cfg: &Config, extra: &str) -> Config {
-    let text = std::fs::read_to_string(&cfg.source).unwrap().replace(
-        "fmu = \"unused-by-these-tests.fmu\"",
-        // The shared test VM stalls processes for milliseconds at times.
-        &format!(
-            "fmu = \"{}\"\nstep_deadline_s = 0.05",
-            dist("AdmittanceController.fmu").display()
-        ),
-    );
-    let path = scratch(&format!("live-{}.toml", free_udp_port()));
-    std::fs::write(&path, format!("{text}\n{extra}\n")).unwrap();
-    Config::from_file(&path).unwrap()
-}
 
 /// Waits for the socket, then connects.
 fn connect(socket: &Path) -> Client {
@@ -155,18 +129,23 @@ fn event_rows(text: &str) -> Vec<HashMap<String, String>> {
         .collect()
 }
 
-#[test]
-fn a_gain_change_applies_from_the_next_cycle_and_refusals_keep_the_old_value() {
-    let _g = daq_lock();
-    // X_r 1 mm above the measured (static) pose, so the PD law has an
-    // error e4 = q4_d - q4_c for Kp4 to act on; the conventional
-    // controller, so q_d = IK(X_a) stays put.
-    let (_rig, cfg, mut backend) = loopback_robot(RigOptions::default());
+/// The loopback robot at rest with X_r 1 mm above the measured (static)
+/// pose, so the PD law has an error e4 = q4_d - q4_c for Kp4 to act on;
+/// the conventional controller, so q_d = IK(X_a) stays put.
+fn offset_reference_rig() -> (common::Rig, Config, hw_adapter::robot_io::RobotIo) {
+    let (rig, cfg, backend) = loopback_robot(RigOptions::default());
     let cfg = hosted_config(
         &cfg,
         "[reference]\npose = [0.0, 0.751, 0.0, 0.0]\nwrench = [0.0, 0.0, 0.0, 0.0]\n\
          [controller.parameters]\navoidance = false\n",
     );
+    (rig, cfg, backend)
+}
+
+#[test]
+fn a_gain_change_applies_from_the_next_cycle_and_refusals_keep_the_old_value() {
+    let _g = daq_lock();
+    let (_rig, cfg, mut backend) = offset_reference_rig();
     let mut ctl = Hosted::spawn(&cfg, Path::new(env!("CARGO_BIN_EXE_hw_adapter"))).unwrap();
     let r = run_with_client(&cfg, &mut ctl, &mut backend, 1.5, |c| {
         std::thread::sleep(Duration::from_millis(400));
@@ -442,12 +421,7 @@ fn write_file(path: &Path, text: &str) {
 #[test]
 fn a_watched_parameter_file_applies_what_changes_in_it() {
     let _g = daq_lock();
-    let (_rig, cfg, mut backend) = loopback_robot(RigOptions::default());
-    let cfg = hosted_config(
-        &cfg,
-        "[reference]\npose = [0.0, 0.751, 0.0, 0.0]\nwrench = [0.0, 0.0, 0.0, 0.0]\n\
-         [controller.parameters]\navoidance = false\n",
-    );
+    let (_rig, cfg, mut backend) = offset_reference_rig();
     let file = scratch(&format!("tunables-{}.toml", free_udp_port()));
     // Kp4 as the controller has it (not asked for), a dead zone that differs.
     std::fs::write(&file, "Kp4 = 255168.2\ndeadZone_Fz = 0.5\n").unwrap();

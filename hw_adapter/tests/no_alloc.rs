@@ -7,8 +7,8 @@
 mod common;
 
 use common::{
-    daq_lock, free_udp_port, loopback_robot, pd_controller, run_for, scratch, PdDouble, RigOptions,
-    Q_NEUTRAL,
+    daq_lock, free_udp_port, hosted_config, loopback_robot, pd_controller, run_for, scratch,
+    PdDouble, RigOptions, Q_NEUTRAL,
 };
 use hw_adapter::runner::{self, CycleHook};
 use hw_adapter::safety::Safety;
@@ -60,24 +60,9 @@ fn the_running_loop_does_not_allocate() {
 /// of the shared-memory exchange allocates nothing either.
 #[test]
 fn the_running_loop_does_not_allocate_with_the_controller_out_of_process() {
-    let fmu = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../dist/fmi2/AdmittanceController.fmu");
-    assert!(
-        fmu.exists(),
-        "{} is needed (run `cargo xtask dist`)",
-        fmu.display()
-    );
     let _g = daq_lock();
     let (_rig, cfg, mut backend) = loopback_robot(RigOptions::default());
-    // The host process reads the configuration file: point it at the FMU.
-    let text = std::fs::read_to_string(&cfg.source).unwrap().replace(
-        "fmu = \"unused-by-these-tests.fmu\"",
-        // The shared test VM stalls processes for milliseconds at times.
-        &format!("fmu = \"{}\"\nstep_deadline_s = 0.05", fmu.display()),
-    );
-    let path = scratch(&format!("noalloc-hosted-{}.toml", free_udp_port()));
-    std::fs::write(&path, text).unwrap();
-    let cfg = hw_adapter::config::Config::from_file(&path).unwrap();
+    let cfg = hosted_config(&cfg, "");
     let mut ctl = hw_adapter::isolation::Hosted::spawn(
         &cfg,
         std::path::Path::new(env!("CARGO_BIN_EXE_hw_adapter")),
@@ -129,23 +114,10 @@ fn the_running_loop_does_not_allocate_while_parameters_change() {
     use std::sync::atomic::{AtomicBool, Ordering};
     use std::sync::Arc;
 
-    let fmu = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../dist/fmi2/AdmittanceController.fmu");
-    assert!(
-        fmu.exists(),
-        "{} is needed (run `cargo xtask dist`)",
-        fmu.display()
-    );
     let _g = daq_lock();
     let (_rig, cfg, mut backend) = loopback_robot(RigOptions::default());
-    let text = std::fs::read_to_string(&cfg.source).unwrap().replace(
-        "fmu = \"unused-by-these-tests.fmu\"",
-        &format!("fmu = \"{}\"\nstep_deadline_s = 0.05", fmu.display()),
-    );
+    let cfg = hosted_config(&cfg, "");
     let tag = free_udp_port();
-    let path = scratch(&format!("noalloc-live-{tag}.toml"));
-    std::fs::write(&path, text).unwrap();
-    let cfg = hw_adapter::config::Config::from_file(&path).unwrap();
     let mut ctl = hw_adapter::isolation::Hosted::spawn(
         &cfg,
         std::path::Path::new(env!("CARGO_BIN_EXE_hw_adapter")),

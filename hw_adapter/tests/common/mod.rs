@@ -176,17 +176,35 @@ impl Fake {
 pub const Q_NEUTRAL: [f64; 4] = [0.756637, 0.801115, 0.795299, 0.75];
 pub const NPV: [f64; 4] = [28.4628, 28.4628, 28.4628, 246.6779];
 
-/// A robot config for the loopback sensors and the stand-in cards.
-pub fn robot_config(natnet_port: u16, netft_port: u16, extra: &str) -> Config {
-    let lib = fake_biodaq();
-    let text = format!(
-        r#"
+/// The loop period of the tests' robot configs (s).
+pub const PERIOD_S: f64 = 0.01;
+
+/// What the tests' robot configs (loopback sensors, stand-in cards) vary.
+pub struct RobotConfigText<'a> {
+    pub natnet_port: u16,
+    pub netft_port: u16,
+    /// `loop.fifo_priority`.
+    pub fifo_priority: i32,
+    /// The `[controller]` section's keys (and sub-tables).
+    pub controller: &'a str,
+    /// `natnet.max_age_s` and `netft.max_age_s`.
+    pub sensor_max_age_s: f64,
+    pub max_sequence_gap: u32,
+    /// Appended (more sections).
+    pub extra: &'a str,
+}
+
+impl RobotConfigText<'_> {
+    /// The config's text.
+    pub fn text(&self) -> String {
+        format!(
+            r#"
 [loop]
-period_s = 0.01
-fifo_priority = 0
+period_s = {PERIOD_S}
+fifo_priority = {fifo}
 lock_memory = false
 [controller]
-fmu = "unused-by-these-tests.fmu"
+{controller}
 [io]
 backend = "robot"
 [daqnavi]
@@ -203,14 +221,14 @@ command_port = {natnet_port}
 version = "4.1"
 fixed_body_id = 1
 mobile_body_id = 2
-max_age_s = 0.05
+max_age_s = {age}
 [netft]
 address = "127.0.0.1"
 port = {netft_port}
 counts_per_force = 1000000.0
 counts_per_torque = 1000000.0
-max_age_s = 0.05
-max_sequence_gap = 10
+max_age_s = {age}
+max_sequence_gap = {gap}
 [drives]
 newton_per_volt = [28.4628, 28.4628, 28.4628, 246.6779]
 [safety]
@@ -224,12 +242,36 @@ hold_kp = [27394.2, 27394.2, 27394.2, 255168.2]
 hold_kd = [109.75, 109.75, 109.75, 17927.45]
 {extra}
 "#,
-        lib = lib.display(),
-        q0 = Q_NEUTRAL[0],
-        q1 = Q_NEUTRAL[1],
-        q2 = Q_NEUTRAL[2],
-        q3 = Q_NEUTRAL[3],
-    );
+            fifo = self.fifo_priority,
+            controller = self.controller,
+            lib = fake_biodaq().display(),
+            q0 = Q_NEUTRAL[0],
+            q1 = Q_NEUTRAL[1],
+            q2 = Q_NEUTRAL[2],
+            q3 = Q_NEUTRAL[3],
+            natnet_port = self.natnet_port,
+            netft_port = self.netft_port,
+            age = self.sensor_max_age_s,
+            gap = self.max_sequence_gap,
+            extra = self.extra,
+        )
+    }
+}
+
+/// A robot config for the loopback sensors and the stand-in cards, with
+/// the controller given to the loop by the test (`hosted_config` points
+/// it at the real FMU).
+pub fn robot_config(natnet_port: u16, netft_port: u16, extra: &str) -> Config {
+    let text = RobotConfigText {
+        natnet_port,
+        netft_port,
+        fifo_priority: 0,
+        controller: "fmu = \"unused-by-these-tests.fmu\"",
+        sensor_max_age_s: 0.05,
+        max_sequence_gap: 10,
+        extra,
+    }
+    .text();
     let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR"));
     let path = dir.join(format!("robot-{natnet_port}-{netft_port}.toml"));
     std::fs::write(&path, text).unwrap();
@@ -351,6 +393,37 @@ impl Model for PdDouble {
         Ok(())
     }
     fn terminate(&mut self) {}
+}
+
+/// A packaged FMU (FMI 2.0) from dist/; the test command builds dist/ with
+/// `cargo xtask dist` first, and a missing FMU fails the test.
+pub fn dist(name: &str) -> PathBuf {
+    let p = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../dist/fmi2")
+        .join(name);
+    assert!(
+        p.exists(),
+        "{} is missing: run `cargo xtask dist` before these tests",
+        p.display()
+    );
+    p
+}
+
+/// A loopback robot's config (`robot_config`) pointed at the real
+/// controller FMU from dist/, with `extra` appended, in a file of its own
+/// (the controller host process reads the file).
+pub fn hosted_config(cfg: &Config, extra: &str) -> Config {
+    let text = std::fs::read_to_string(&cfg.source).unwrap().replace(
+        "fmu = \"unused-by-these-tests.fmu\"",
+        // The shared test VM stalls processes for milliseconds at times.
+        &format!(
+            "fmu = \"{}\"\nstep_deadline_s = 0.05",
+            dist("AdmittanceController.fmu").display()
+        ),
+    );
+    let path = scratch(&format!("hosted-{}.toml", free_udp_port()));
+    std::fs::write(&path, format!("{text}\n{extra}\n")).unwrap();
+    Config::from_file(&path).unwrap()
 }
 
 /// A free UDP port on 127.0.0.1.
