@@ -50,8 +50,12 @@ def test_mat_result_equals_the_csv_of_the_same_run(built, harness_bin, tmp_path,
         assert proc.returncode == 0, proc.stderr
     csv = np.genfromtxt(tmp_path / "r.csv", delimiter=",", names=True)
     traj, m = read_dymola_mat(tmp_path / "r.mat")
-    assert list(traj) == list(csv.dtype.names)
-    for n in csv.dtype.names:
+    # Every output but the String and Binary ones, which the MAT run names.
+    text = {"string_out", "binary_out"} & set(csv.dtype.names)
+    assert list(traj) == [n for n in csv.dtype.names if n not in text]
+    for n in text:
+        assert n in proc.stderr.split("not recorded (a MAT result holds numbers only):")[1].splitlines()[0], proc.stderr
+    for n in traj:
         np.testing.assert_array_equal(traj[n], csv[n], err_msg=n)
     np.testing.assert_array_equal(m["data_1"], [[csv["time"][0], csv["time"][-1]]])
 
@@ -76,3 +80,9 @@ def test_a_failed_in_process_run_leaves_a_sealed_mat(built, harness_bin, tmp_pat
     assert proc.returncode != 0
     traj, _ = read_dymola_mat(out)
     np.testing.assert_allclose(traj["time"], [0.0, 0.1, 0.2, 0.3], rtol=0, atol=1e-12)
+
+
+def test_a_string_output_asked_for_in_a_mat_result_is_refused_by_name(built, harness_bin, tmp_path):
+    proc = run(harness_bin, built / "CFeedthrough3.fmu", tmp_path / "s.mat", "--stop-time", "0.2", "--step", "0.1", "--outputs", "float64_out,string_out")
+    assert proc.returncode != 0
+    assert "column string_out is not a number: a MAT result holds numbers only" in proc.stderr, proc.stderr

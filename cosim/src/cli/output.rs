@@ -24,6 +24,16 @@ pub enum Format {
     Mat,
 }
 
+impl Format {
+    /// The format of an output at `path` (`None`: stdout, CSV).
+    pub fn of(path: Option<&Path>) -> Format {
+        match path.and_then(|p| p.extension()) {
+            Some(e) if e.eq_ignore_ascii_case("mat") => Format::Mat,
+            _ => Format::Csv,
+        }
+    }
+}
+
 /// The results' destination, prepared before the run.
 pub enum Output {
     Stdout,
@@ -98,10 +108,7 @@ impl Output {
 
     /// CSV, or MAT for a file named `*.mat`.
     pub fn format(&self) -> Format {
-        match self.target().and_then(|p| p.extension()) {
-            Some(e) if e.eq_ignore_ascii_case("mat") => Format::Mat,
-            _ => Format::Csv,
-        }
+        Format::of(self.target())
     }
 
     /// How messages name it: the file's path, or "stdout".

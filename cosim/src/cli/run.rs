@@ -10,7 +10,7 @@ use std::sync::Arc;
 
 use crate::input::InputTable;
 use crate::{Algorithm, CosimError, CsvSink, Master, MatSink, RowSink, RunOptions, SystemSpec};
-use fmi_import::{InstanceOptions, LogLevel, StderrSink};
+use fmi_import::{InstanceOptions, LogLevel, StderrSink, VarType};
 
 use super::interrupt;
 use super::output::{Format, Output};
@@ -78,7 +78,7 @@ pub struct Args {
 }
 
 pub fn run(args: Args, prog: &str) -> Result<(), Box<dyn Error>> {
-    let (sys, opts) = plan(&args)?;
+    let (sys, opts) = plan(&args, prog)?;
     // Before anything is instantiated: an unwritable path fails here, and
     // an existing file is replaced only once the run has started.
     let output = Output::prepare(args.output.as_deref())?;
@@ -91,7 +91,7 @@ pub fn run(args: Args, prog: &str) -> Result<(), Box<dyn Error>> {
 
 /// The system with its parameters and `--set` values, and the run's
 /// options, every name and number checked.
-fn plan(args: &Args) -> Result<(SystemSpec, RunOptions), Box<dyn Error>> {
+fn plan(args: &Args, prog: &str) -> Result<(SystemSpec, RunOptions), Box<dyn Error>> {
     let mut sys = SystemSpec::open(&args.file)?;
     if let Some(p) = &args.parameters {
         let assignments = crate::ssp::parameter_assignments(p, &args.parameters_component)?;
@@ -135,6 +135,34 @@ fn plan(args: &Args) -> Result<(SystemSpec, RunOptions), Box<dyn Error>> {
                 .map(|o| sys.resolve_output(o.trim()))
                 .collect::<Result<Vec<_>, _>>()?,
         );
+    }
+    if opts.outputs.is_none() && Format::of(args.output.as_deref()) == Format::Mat {
+        // A MAT result holds numbers only: by default every other output
+        // is left out, and said so (named with --outputs, it is refused).
+        let mut numbers = Vec::new();
+        let mut left_out = Vec::new();
+        for (ci, c) in sys.components.iter().enumerate() {
+            for (vi, v) in c.variables().iter().enumerate() {
+                if v.causality != fmi_import::Causality::Output {
+                    continue;
+                }
+                match v.var_type {
+                    VarType::String | VarType::Binary | VarType::Clock => left_out.push(format!(
+                        "{} ({})",
+                        sys.column_name(ci, vi),
+                        crate::system::shape_text(v)
+                    )),
+                    _ => numbers.push((ci, vi)),
+                }
+            }
+        }
+        if !left_out.is_empty() {
+            eprintln!(
+                "{prog}: not recorded (a MAT result holds numbers only): {}",
+                left_out.join(", ")
+            );
+        }
+        opts.outputs = Some(numbers);
     }
     if let Some(path) = &args.input {
         opts.input = Some(InputTable::load(path, &sys)?);

@@ -13,7 +13,9 @@
 //! same way, keeping every whole row.
 //!
 //! Values are stored as doubles: integers beyond 2^53 are rounded, as
-//! Dymola's own files do (the CSV keeps them exact).
+//! Dymola's own files do (the CSV keeps them exact). String and Binary
+//! columns have no place in `data_2`: a row holding one is refused, naming
+//! the column.
 
 use std::fs::File;
 use std::io::{self, Read, Seek, SeekFrom, Write};
@@ -58,6 +60,7 @@ fn text_columns(out: &mut impl Write, name: &str, strings: &[&str]) -> io::Resul
 /// Writes rows as `data_2` columns; the file needs [`seal`] at the end.
 pub struct MatSink<W: Write> {
     out: W,
+    columns: Vec<String>,
     width: usize,
     row: Vec<u8>,
     rows: u64,
@@ -70,6 +73,7 @@ impl<W: Write> MatSink<W> {
     pub fn new(out: W) -> MatSink<W> {
         MatSink {
             out,
+            columns: Vec::new(),
             width: 0,
             row: Vec::new(),
             rows: 0,
@@ -95,6 +99,7 @@ impl<W: Write> MatSink<W> {
 impl<W: Write> RowSink for MatSink<W> {
     fn begin(&mut self, columns: &[String]) -> io::Result<()> {
         self.width = columns.len() + 1;
+        self.columns = columns.to_vec();
         self.row = Vec::with_capacity(8 * self.width);
         let mut head = Vec::new();
         // Aclass: 4 rows of 11 characters, stored column by column.
@@ -149,7 +154,16 @@ impl<W: Write> RowSink for MatSink<W> {
         }
         self.row.clear();
         self.row.extend_from_slice(&time.to_le_bytes());
-        for v in values {
+        for (i, v) in values.iter().enumerate() {
+            if let Cell::String(_) | Cell::Binary(_) = v {
+                return Err(io::Error::new(
+                    io::ErrorKind::InvalidInput,
+                    format!(
+                        "column {} is not a number: a MAT result holds numbers only; leave it out with --outputs or write CSV",
+                        self.columns.get(i).map_or("?", String::as_str)
+                    ),
+                ));
+            }
             self.row.extend_from_slice(&v.as_f64().to_le_bytes());
         }
         self.out.write_all(&self.row)?;
@@ -349,6 +363,20 @@ mod tests {
         let d = f64s(&m[5].4);
         assert_eq!(&d[..6], &[0.5, -0.5, 0.0, 0.75, -0.75, 1.0]);
         let _ = std::fs::remove_file(path);
+    }
+
+    #[test]
+    fn a_string_column_is_refused_by_name() {
+        let mut sink = MatSink::new(Vec::new());
+        sink.begin(&["n".into(), "label".into()]).unwrap();
+        let e = sink
+            .write_row(0.0, &[Cell::Int(1), Cell::String("a".into())])
+            .unwrap_err();
+        assert!(
+            e.to_string().contains("column label is not a number"),
+            "{e}"
+        );
+        assert_eq!(sink.rows(), 0);
     }
 
     #[test]
