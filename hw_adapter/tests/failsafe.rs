@@ -56,6 +56,7 @@ fn misbehaving_fmu(t_s: f64) -> PathBuf {
     let status = Command::new("cc")
         .args(["-shared", "-fPIC", "-O1", "-Wall", "-Werror"])
         .arg(format!("-DT_S_START={t_s:?}"))
+        .arg(format!("-DVR_KP4={}", admittance_controller_table::KP4))
         .arg("-o")
         .arg(bin.join("Misbehaving.so"))
         .arg(concat!(
@@ -110,6 +111,12 @@ fn model_description(t_s: f64) -> String {
         "t_s",
         28,
         format!("causality=\"parameter\" variability=\"fixed\" initial=\"exact\"><Real start=\"{t_s:?}\"/></ScalarVariable>"),
+        &mut vars,
+    );
+    var(
+        "Kp4",
+        admittance_controller_table::KP4,
+        "causality=\"parameter\" variability=\"tunable\" initial=\"exact\"><Real start=\"255168.2\"/></ScalarVariable>".into(),
         &mut vars,
     );
     for (name, vr, start) in [
@@ -826,4 +833,63 @@ fn a_controller_whose_t_s_differs_from_the_loop_period_does_not_start() {
         !out.status.success() && e.contains("controller.parameters.t_s"),
         "{e}"
     );
+}
+
+/// A controller that segfaults, or spins forever, inside fmi2SetReal when a
+/// live change of `Kp4` reaches it through the control socket: the change
+/// is answered `not_applied` naming the fault, the fault is latched in the
+/// cycle of the change (the hold from that row on), the run goes on to its
+/// end, and the last writes are zero volts.
+#[test]
+fn a_controller_that_fails_on_a_live_change_is_a_controller_fault() {
+    for (mode, name, want) in [
+        (8, "set-crash", "controller_crashed"),
+        (9, "set-hang", "controller_hung"),
+    ] {
+        let _g = serial();
+        let sensors = Sensors::start();
+        let fmu = misbehaving_fmu(PERIOD);
+        let cfg = config(name, &sensors, &fmu, &format!("mode = {mode}"), "");
+        let run = Run::new(name);
+        let mut child = run.command(&cfg, Some(2.5)).spawn().unwrap();
+        run.wait_rows(50, Duration::from_secs(30));
+        let out = Command::new(BIN)
+            .args(["set", "--socket"])
+            .arg(run.log.with_extension("sock"))
+            .arg("Kp4=300000")
+            .output()
+            .unwrap();
+        let answer = String::from_utf8_lossy(&out.stdout);
+        assert!(!out.status.success(), "{name}: {answer}");
+        assert!(
+            answer.starts_with("not_applied Kp4 value=300000 cycle=") && answer.contains(want),
+            "{name}: {answer}"
+        );
+        let status = child.wait().unwrap();
+        assert!(status.success(), "{name}");
+        let s = run.summary();
+        assert_eq!(s["faults"], serde_json::json!([want]), "{name}: {s}");
+        assert_eq!(s["cycles"], 250, "{name}: the run lasts its duration");
+        let change = &s["parameter_changes"][0];
+        assert_eq!(change["outcome"], "not_applied", "{name}: {s}");
+        let c = change["cycle"].as_u64().unwrap() as usize;
+        assert_eq!(s["fault_details"][0]["cycle"].as_u64(), Some(c as u64));
+        let l = Log::read(&run.log);
+        let state = l.col("hw.state");
+        assert!(
+            state[..c].iter().all(|&v| v == 0.0),
+            "{name}: running before"
+        );
+        assert!(
+            state[c..].iter().all(|&v| v == 1.0),
+            "{name}: hold from row {c}"
+        );
+        assert_eq!(l.rows.len(), 250, "{name}: one row a cycle");
+        let writes = card_log(&run.card);
+        let last = groups(&writes, writes[0].pid);
+        assert!(
+            last.last().unwrap().iter().all(|w| w.volts == 0.0),
+            "{name}: zero volts last"
+        );
+    }
 }

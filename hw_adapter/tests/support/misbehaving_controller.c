@@ -4,7 +4,10 @@
  * `at_step`-th doStep as its Integer parameter `mode` says:
  *   0 never, 1 segfault, 2 abort, 3 exit(0), 4 spin forever in doStep,
  *   5 sleep `sleep_ms` ms in doStep (then answer), 6 return fmi2Error,
- *   7 output NaN volts.
+ *   7 output NaN volts;
+ * and, when its tunable Real parameter `Kp4` (value reference VR_KP4, the
+ * controller's, given by the test) is set after initialization:
+ *   8 segfault, 9 spin forever in fmi2SetReal.
  * The tests build it with cc and host it in the adapter, to show that the
  * drives stay safe whatever a user's controller FMU does.
  */
@@ -30,12 +33,17 @@ enum { fmi2OK = 0, fmi2Warning, fmi2Discard, fmi2Error, fmi2Fatal };
 #define VR_MODE 100
 #define VR_AT 101
 #define VR_SLEEP 102
+#ifndef VR_KP4
+#error "VR_KP4 (the controller table's value reference of Kp4) must be defined"
+#endif
 
 typedef struct {
     double in[N_IN];
     double u[4];
     double q_d[4];
     double t_s;
+    double kp4;
+    int initialized;
     int mode, at_step, sleep_ms;
     long steps;
 } Model;
@@ -55,7 +63,7 @@ fmi2Status fmi2SetupExperiment(fmi2Component c, fmi2Boolean a, fmi2Real b, fmi2R
     (void)c; (void)a; (void)b; (void)d; (void)e; (void)f; return fmi2OK;
 }
 fmi2Status fmi2EnterInitializationMode(fmi2Component c) { (void)c; return fmi2OK; }
-fmi2Status fmi2ExitInitializationMode(fmi2Component c) { (void)c; return fmi2OK; }
+fmi2Status fmi2ExitInitializationMode(fmi2Component c) { ((Model *)c)->initialized = 1; return fmi2OK; }
 fmi2Status fmi2Terminate(fmi2Component c) { (void)c; return fmi2OK; }
 fmi2Status fmi2Reset(fmi2Component c) { (void)c; return fmi2OK; }
 fmi2Status fmi2SetDebugLogging(fmi2Component c, fmi2Boolean on, size_t n, const fmi2String *cat) {
@@ -67,6 +75,7 @@ static double *real_at(Model *m, fmi2ValueReference vr) {
     if (vr >= VR_U && vr < VR_U + 4) return &m->u[vr - VR_U];
     if (vr >= VR_QD && vr < VR_QD + 4) return &m->q_d[vr - VR_QD];
     if (vr == VR_TS) return &m->t_s;
+    if (vr == VR_KP4) return &m->kp4;
     return NULL;
 }
 static int *int_at(Model *m, fmi2ValueReference vr) {
@@ -78,7 +87,16 @@ fmi2Status fmi2GetReal(fmi2Component c, const fmi2ValueReference *vr, size_t n, 
     return fmi2OK;
 }
 fmi2Status fmi2SetReal(fmi2Component c, const fmi2ValueReference *vr, size_t n, const fmi2Real *v) {
-    for (size_t i = 0; i < n; ++i) { double *p = real_at(c, vr[i]); if (!p) return fmi2Error; *p = v[i]; }
+    Model *m = c;
+    for (size_t i = 0; i < n; ++i) {
+        double *p = real_at(c, vr[i]);
+        if (!p) return fmi2Error;
+        if (vr[i] == VR_KP4 && m->initialized) {
+            if (m->mode == 8) { volatile int *q = (volatile int *)16; *q = 1; }
+            if (m->mode == 9) { volatile long spin = 0; for (;;) ++spin; }
+        }
+        *p = v[i];
+    }
     return fmi2OK;
 }
 fmi2Status fmi2GetInteger(fmi2Component c, const fmi2ValueReference *vr, size_t n, fmi2Integer *v) {
