@@ -233,15 +233,26 @@ pub fn check_controller(cfg: &Config, columns: &[String], values: &[f64]) -> Res
 
 /// The control socket of a run: `control.socket`, else beside the log
 /// (`run.csv` -> `run.sock`); None when `control.enabled` is false or
-/// there is neither.
+/// there is neither. A path beside the log too long for a socket address
+/// gives no socket and a warning (a configured one is checked at load).
 pub fn control_socket(cfg: &Config, log: Option<&Path>) -> Option<PathBuf> {
     if !cfg.control.enabled {
         return None;
     }
-    cfg.control
-        .socket
-        .clone()
-        .or_else(|| log.map(|l| l.with_extension("sock")))
+    if let Some(p) = &cfg.control.socket {
+        return Some(p.clone());
+    }
+    let p = log?.with_extension("sock");
+    if p.as_os_str().len() > crate::validate::MAX_SOCKET_PATH {
+        eprintln!(
+            "hw_adapter: warning: no control socket: {} (beside the log) is longer than a Unix \
+             socket address allows ({} bytes); set control.socket or --control-socket",
+            p.display(),
+            crate::validate::MAX_SOCKET_PATH
+        );
+        return None;
+    }
+    Some(p)
 }
 
 /// The parameter log beside the session log (`run.csv` ->
@@ -354,6 +365,33 @@ mod tests {
             .collect();
         let vals: Vec<f64> = pairs.iter().map(|(_, v)| *v).collect();
         check_controller(&sim(), &cols, &vals)
+    }
+
+    #[test]
+    fn the_control_socket_lies_beside_the_log_unless_configured() {
+        let mut cfg = sim();
+        assert_eq!(control_socket(&cfg, None), None);
+        assert_eq!(
+            control_socket(&cfg, Some(Path::new("results/run.csv"))),
+            Some(PathBuf::from("results/run.sock"))
+        );
+        let deep = format!("/{}/run.csv", "d".repeat(120));
+        assert_eq!(
+            control_socket(&cfg, Some(Path::new(&deep))),
+            None,
+            "too long for a socket address: none, with a warning"
+        );
+        cfg.control.socket = Some("/run/ctl.sock".into());
+        assert_eq!(
+            control_socket(&cfg, Some(Path::new(&deep))),
+            Some(PathBuf::from("/run/ctl.sock"))
+        );
+        cfg.control.enabled = false;
+        assert_eq!(control_socket(&cfg, Some(Path::new("run.csv"))), None);
+        assert_eq!(
+            parameter_log(Path::new("results/run.csv")),
+            PathBuf::from("results/run.parameters.csv")
+        );
     }
 
     #[test]

@@ -574,13 +574,12 @@ pub fn check(cfg: &Config) -> Check {
         ));
     }
     if let Some(p) = &c.socket {
-        // sockaddr_un's sun_path holds 108 bytes with the terminating NUL.
         let len = p.as_os_str().len();
-        if len == 0 || len > 107 {
+        if len == 0 || len > MAX_SOCKET_PATH {
             return Err(Invalid::new(
                 "control.socket",
                 format!("{:?}", p.display().to_string()),
-                "must be a path of 1..=107 bytes (a Unix socket address)",
+                format!("must be a path of 1..={MAX_SOCKET_PATH} bytes (a Unix socket address)"),
             ));
         }
     }
@@ -596,6 +595,10 @@ pub fn check(cfg: &Config) -> Check {
     }
     Ok(())
 }
+
+/// The longest Unix socket path (sockaddr_un's sun_path holds 108 bytes
+/// with the terminating NUL).
+pub const MAX_SOCKET_PATH: usize = 107;
 
 /// Most live parameter changes applied in one cycle.
 pub const MAX_CHANGES_PER_CYCLE: usize = 16;
