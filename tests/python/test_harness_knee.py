@@ -141,11 +141,12 @@ def compare(harness_bin, tmp_path, ssp, stop):
     assert proc.returncode == 0, proc.stderr
     with open(out) as f:
         header = f.readline().strip().split(",")
-    got = np.loadtxt(out, delimiter=",", skiprows=1, ndmin=2)
     names, ref, py_wall = python_master(tmp_path, stop, ssp)
+    # Only the compared (numeric) columns: String outputs are quoted text.
+    got = np.loadtxt(out, delimiter=",", skiprows=1, ndmin=2, usecols=[header.index(n) for n in names])
     assert got.shape[0] == ref.shape[0], (got.shape, ref.shape)
     for j, n in enumerate(names):
-        np.testing.assert_allclose(got[:, header.index(n)], ref[:, j], rtol=1e-9, atol=1e-9, err_msg=n)
+        np.testing.assert_allclose(got[:, j], ref[:, j], rtol=1e-9, atol=1e-9, err_msg=n)
     wall = float(proc.stderr.split(" s wall time")[0].rsplit(" in ", 1)[1])
     return wall, py_wall, proc.stderr
 
