@@ -219,11 +219,22 @@ fn idle_and_parts(cycles: usize) {
         times.push(t0.elapsed().as_nanos() as u64);
     }
     summary("robot.fk, 0.1 mm from the guess", times);
+    let dynamics = robot.dynamics_model();
     let mut times = Vec::with_capacity(cycles);
     for _ in 0..cycles {
         let t0 = Instant::now();
-        black_box(robot.gravity_forces(black_box(&x)).unwrap());
+        black_box(dynamics.gravity_forces(black_box(&x)).unwrap());
         times.push(t0.elapsed().as_nanos() as u64);
     }
-    summary("robot.gravity_forces", times);
+    summary(
+        "DynamicsModel::gravity_forces (closed form, the cycle's)",
+        times,
+    );
+    let mut times = Vec::with_capacity(cycles);
+    for _ in 0..cycles {
+        let t0 = Instant::now();
+        black_box(robot.gravity_forces_ad(black_box(&x)).unwrap());
+        times.push(t0.elapsed().as_nanos() as u64);
+    }
+    summary("Robot::gravity_forces_ad (the test oracle)", times);
 }

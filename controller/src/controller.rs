@@ -19,7 +19,7 @@
 //! [`Controller::prime`] can show the outputs of the coming cycle (the
 //! FMU's values at initialization) without committing anything.
 
-use robot::{Ik, Joints, OmegaReport, Pose, Robot};
+use robot::{DynamicsModel, Ik, Joints, OmegaReport, Pose, Robot};
 use thiserror::Error;
 
 use crate::admittance::{dead_zone, Admittance};
@@ -190,6 +190,9 @@ impl LoopState {
 #[derive(Clone, Debug)]
 pub struct Controller {
     params: Params,
+    /// The closed-form dynamics of `params.robot`, built once: the gravity
+    /// term of every cycle, as the plant's equations of motion compute it.
+    dynamics: DynamicsModel,
     admittance: Admittance,
     conditioner: Conditioner,
     filter_a: f64,
@@ -215,6 +218,7 @@ impl Controller {
             ..Outputs::default()
         };
         Ok(Controller {
+            dynamics: params.robot.dynamics_model(),
             params,
             admittance,
             conditioner,
@@ -494,13 +498,13 @@ impl Controller {
         };
 
         // Gravity at the measured pose, with a continuous fallback.
-        let tau_g = match robot.gravity_forces(&x_c) {
+        let tau_g = match self.dynamics.gravity_forces(&x_c) {
             Ok(g) if g.iter().all(|v| v.is_finite()) => g.to_array(),
             _ => {
                 out.status.gravity_fallback = true;
                 match self.state.last_tau_g {
                     Some(g) => g,
-                    None => match robot.gravity_forces(&x_a) {
+                    None => match self.dynamics.gravity_forces(&x_a) {
                         Ok(g) if !out.status.x_a_invalid && g.iter().all(|v| v.is_finite()) => {
                             g.to_array()
                         }

@@ -105,8 +105,22 @@ fn main() {
     bench("dynamics_model (set-up)", None, |_| {
         black_box(black_box(&r).dynamics_model());
     });
-    bench("gravity_forces (tau_g = J^-T dV/dX)", None, |i| {
-        black_box(r.gravity_forces(black_box(&poses[i % n])).unwrap());
+    bench(
+        "gravity_forces (DynamicsModel::gravity_forces, held)",
+        None,
+        |i| {
+            black_box(model.gravity_forces(black_box(&poses[i % n])).unwrap());
+        },
+    );
+    bench(
+        "gravity_forces (Robot, builds the model first)",
+        None,
+        |i| {
+            black_box(r.gravity_forces(black_box(&poses[i % n])).unwrap());
+        },
+    );
+    bench("gravity_forces_ad (AD, the test oracle)", None, |i| {
+        black_box(r.gravity_forces_ad(black_box(&poses[i % n])).unwrap());
     });
     if std::env::var_os("ROBOT_BENCH_PARTS").is_some() {
         let xa = [poses[3][0], poses[3][1], poses[3][2], poses[3][3]];

@@ -16,7 +16,7 @@ use crate::ad::Jet2;
 use crate::bodies::{
     body_state, k_inertia, BodyState, Frames, BODY_COUNT, BODY_ROTATION, ROTATION_COUNT,
 };
-use crate::kinematics::{KinematicsError, Points};
+use crate::kinematics::{invert, KinematicsError, Points};
 use crate::{Joints, Pose, Robot, GRAVITY};
 
 /// The terms of the equations of motion at one state.
@@ -425,6 +425,17 @@ impl DynamicsModel {
     pub fn q_and_jacobian(&self, x: &Pose) -> Result<(Joints, Matrix4<f64>), KinematicsError> {
         let core = self.points.core(x)?;
         Ok((core.q, core.jacobian(x)))
+    }
+
+    /// Gravity compensation `tau_g = J⁻ᵀ dV/dX` (N, positive extends the
+    /// actuator): the actuator forces that hold the robot still at `x`, with
+    /// `dV/dX` and J from the closed form (the plant's equations of motion
+    /// use the same terms). `Singular` where `|det J|` is below
+    /// [`crate::DET_SINGULAR`]. [`Robot::gravity_forces_ad`] is its oracle.
+    pub fn gravity_forces(&self, x: &Pose) -> Result<Joints, KinematicsError> {
+        let d = self.dynamics(x, &Pose::zeros())?;
+        let jinv = invert(&d.jacobian).ok_or(KinematicsError::Singular)?;
+        Ok(Joints(jinv.transpose() * d.gravity))
     }
 
     /// M(X), C(X,X')X', dV/dX, V, `q_ind`, J and `Jdot X'` at one state
@@ -877,6 +888,49 @@ mod tests {
                 );
             }
         }
+    }
+
+    /// The controller's and the plant's gravity path (closed form) against
+    /// the AD formulation over the workspace, near the singularity included:
+    /// `tau_g` to 1e-14 of its largest component times the condition of J
+    /// (`J⁻ᵀ` amplifies the 1e-16 rounding of `dV/dX` and J by it), and
+    /// the same error where J is singular.
+    #[test]
+    fn closed_form_gravity_forces_equal_the_ad_formulation() {
+        let mut rng = prng::SplitMix64::new(13);
+        let mut u = |lo: f64, hi: f64| rng.uniform(lo, hi);
+        let (mut worst, mut compared, mut singular) = (0.0f64, 0, 0);
+        for robot in [Robot::paper(), Robot::earlier()] {
+            let model = robot.dynamics_model();
+            for k in 0..5000 {
+                // Every fifth pose along the internal rotation to det J = 0.
+                let x = if k % 5 == 0 {
+                    Pose::new(0.0, 0.75, 0.0, u(-0.7, 0.2))
+                } else {
+                    Pose::new(u(-0.1, 0.1), u(0.6, 0.9), u(-0.5, 0.5), u(-0.8, 0.8))
+                };
+                let (a, b) = (robot.gravity_forces_ad(&x), model.gravity_forces(&x));
+                let (a, b) = match (a, b) {
+                    (Ok(a), Ok(b)) => (a, b),
+                    (Err(ea), Err(eb)) => {
+                        assert_eq!(ea, eb, "at {x:?}");
+                        singular += 1;
+                        continue;
+                    }
+                    (a, b) => panic!("at {x:?}: AD {a:?}, closed form {b:?}"),
+                };
+                let j = robot.q_and_jacobian(&x).unwrap().1;
+                let jinv = j.try_inverse().unwrap();
+                let cond = j.norm() * jinv.norm();
+                let scale = a.iter().fold(1.0f64, |m, v| m.max(v.abs()));
+                let err = (a.0 - b.0).amax() / (scale * cond);
+                assert!(err <= 1e-14, "{a:?} vs {b:?} at {x:?} (cond {cond:.3e})");
+                worst = worst.max(err);
+                compared += 1;
+            }
+        }
+        // Measured: worst 5.5e-17 (relative 9.8e-13 at cond J = 3.1e5).
+        assert!(compared + singular == 10_000 && compared > 9_000 && worst > 0.0);
     }
 
     #[test]

@@ -69,8 +69,17 @@ impl Robot {
 
     /// Gravity compensation `tau_g = J⁻ᵀ dV/dX` (N, positive extends the
     /// actuator): the actuator forces that hold the robot still at `x`.
-    /// `Singular` where `|det J|` is below [`crate::DET_SINGULAR`].
+    /// `Singular` where `|det J|` is below [`crate::DET_SINGULAR`]. The
+    /// closed form ([`crate::DynamicsModel::gravity_forces`]; callers in a
+    /// loop should hold the model).
     pub fn gravity_forces(&self, x: &Pose) -> Result<Joints, KinematicsError> {
+        self.dynamics_model().gravity_forces(x)
+    }
+
+    /// [`Robot::gravity_forces`] by automatic differentiation (one `Dual4`
+    /// pass of the body kinematics for `dV/dX` and J): the definition the
+    /// closed form is tested against.
+    pub fn gravity_forces_ad(&self, x: &Pose) -> Result<Joints, KinematicsError> {
         let (g, j) = self.gravity_pass(x)?;
         let jinv = invert(&j).ok_or(KinematicsError::Singular)?;
         Ok(Joints(jinv.transpose() * g))
