@@ -17,7 +17,7 @@ use std::collections::BTreeSet;
 use std::ffi::c_void;
 use std::ptr::{null, null_mut};
 
-use common::{cstr, fmi2_callbacks, fmi3_logger, Captured};
+use common::{cstr, fmi2_callbacks, fmi3_logger, instantiate_cs3, Captured};
 use fmu_export::call_sequence::{allowed, Call, FMI2, FMI3};
 use fmu_export::model_description::FmuDescription;
 use fmu_export::sampled_lag::table as t;
@@ -361,22 +361,15 @@ mod fmi3_walk {
     pub fn in_state(state: State) -> Fmu {
         let mut cap = Box::<Captured>::default();
         let env = &mut *cap as *mut Captured as *mut c_void;
-        let token = cstr(&Failing::description().guid());
-        // SAFETY: valid strings; the environment outlives the instance.
+        // SAFETY: the environment outlives the instance.
         let i = unsafe {
-            fmi3InstantiateCoSimulation(
-                cstr("w").as_ptr(),
-                token.as_ptr(),
-                null(),
+            instantiate_cs3(
+                "w",
+                &Failing::description().guid(),
                 false,
                 false,
-                false,
-                false,
-                null(),
-                0,
                 env,
                 Some(fmi3_logger),
-                None,
             )
         };
         assert!(!i.is_null());

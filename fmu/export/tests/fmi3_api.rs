@@ -5,7 +5,7 @@ mod common;
 use std::ffi::{c_int, c_void};
 use std::ptr::{null, null_mut};
 
-use common::{cstr, fmi3_logger, Captured};
+use common::{cstr, fmi3_logger, instantiate_cs3, Captured};
 use fmu_export::sampled_lag::table as t;
 use fmu_export::sampled_lag::SampledLag;
 use fmu_export::Model;
@@ -29,22 +29,7 @@ fn instantiate_with(token: &str, event_mode: bool) -> Fmu {
     let mut cap = Box::<Captured>::default();
     let env = &mut *cap as *mut Captured as *mut c_void;
     // SAFETY: in-process calls of this test binary's FMI functions: the instance is live (or freed, which the registry rejects) and every other pointer is null or a live local of the given length.
-    let i = unsafe {
-        fmi3InstantiateCoSimulation(
-            cstr("lag3").as_ptr(),
-            cstr(token).as_ptr(),
-            null(),
-            false,
-            false,
-            event_mode,
-            false,
-            null(),
-            0,
-            env,
-            Some(fmi3_logger),
-            None,
-        )
-    };
+    let i = unsafe { instantiate_cs3("lag3", token, false, event_mode, env, Some(fmi3_logger)) };
     Fmu { i, cap }
 }
 
@@ -315,22 +300,7 @@ fn an_fmi2_pointer_is_not_an_fmi3_instance() {
 #[test]
 fn a_null_log_callback_is_allowed() {
     // SAFETY: in-process calls of this test binary's FMI functions: the instance is live (or freed, which the registry rejects) and every other pointer is null or a live local of the given length.
-    let i = unsafe {
-        fmi3InstantiateCoSimulation(
-            cstr("quiet").as_ptr(),
-            cstr(&token()).as_ptr(),
-            null(),
-            false,
-            false,
-            false,
-            false,
-            null(),
-            0,
-            null_mut(),
-            None,
-            None,
-        )
-    };
+    let i = unsafe { instantiate_cs3("quiet", &token(), false, false, null_mut(), None) };
     assert!(!i.is_null());
     // SAFETY: in-process calls of this test binary's FMI functions: the instance is live (or freed, which the registry rejects) and every other pointer is null or a live local of the given length.
     unsafe {

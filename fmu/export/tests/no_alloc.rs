@@ -5,7 +5,7 @@ mod common;
 
 use std::ptr::null;
 
-use common::{cstr, fmi2_callbacks, fmi3_logger, Captured};
+use common::{cstr, fmi2_callbacks, fmi3_logger, instantiate_cs3, Captured};
 use fmu_export::sampled_lag::table as t;
 use fmu_export::sampled_lag::SampledLag;
 use fmu_export::Model;
@@ -54,19 +54,13 @@ fn stepping_allocates_nothing_in_either_standard() {
     let env = &mut cap as *mut Captured as *mut std::ffi::c_void;
     // SAFETY: in-process calls of this test binary's FMI functions: the instance is live (or freed, which the registry rejects) and every other pointer is null or a live local of the given length.
     let i3 = unsafe {
-        fmi3InstantiateCoSimulation(
-            cstr("b").as_ptr(),
-            guid.as_ptr(),
-            null(),
+        instantiate_cs3(
+            "b",
+            guid.to_str().unwrap(),
             false,
             false,
-            false,
-            false,
-            null(),
-            0,
             env,
             Some(fmi3_logger),
-            None,
         )
     };
     // SAFETY: in-process calls of this test binary's FMI functions: the instance is live (or freed, which the registry rejects) and every other pointer is null or a live local of the given length.

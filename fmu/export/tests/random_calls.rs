@@ -8,7 +8,7 @@ mod common;
 use std::ffi::{c_int, c_void};
 use std::ptr::{null, null_mut};
 
-use common::{cstr, fmi2_callbacks, fmi3_logger, Captured, Rng};
+use common::{cstr, fmi2_callbacks, fmi3_logger, instantiate_cs3, Captured, Rng};
 use fmu_export::sampled_lag::SampledLag;
 use fmu_export::Model;
 
@@ -195,19 +195,13 @@ fn random_fmi3_sequences_never_crash() {
         if handles.is_empty() || r.below(60) == 0 {
             // SAFETY: in-process calls of this test binary's FMI functions: the instance is live (or freed, which the registry rejects) and every other pointer is null or a live local of the given length.
             let i = unsafe {
-                fmi3InstantiateCoSimulation(
-                    cstr("r3").as_ptr(),
-                    token.as_ptr(),
-                    null(),
-                    false,
+                instantiate_cs3(
+                    "r3",
+                    token.to_str().unwrap(),
                     r.below(2) == 0,
                     r.below(8) == 0,
-                    false,
-                    null(),
-                    0,
                     env,
                     Some(fmi3_logger),
-                    None,
                 )
             };
             if !i.is_null() {

@@ -9,7 +9,7 @@ mod common;
 use std::ffi::{c_int, c_void};
 use std::ptr::{null, null_mut};
 
-use common::{cstr, fmi2_callbacks, fmi3_logger, Captured};
+use common::{cstr, fmi2_callbacks, fmi3_logger, instantiate_cs3, Captured};
 use fmu_export::fmi_abi::fmi2::fmi2CallbackFunctions;
 use fmu_export::sampled_lag::table as t;
 use fmu_export::sampled_lag::SampledLag;
@@ -44,19 +44,13 @@ impl Lag {
         // SAFETY: in-process calls of this test binary's FMI functions with live locals.
         let c = unsafe {
             if fmi3 {
-                fmi3InstantiateCoSimulation(
-                    name.as_ptr(),
-                    token.as_ptr(),
-                    null(),
+                instantiate_cs3(
+                    "lag",
+                    token.to_str().unwrap(),
                     false,
                     false,
-                    false,
-                    false,
-                    null(),
-                    0,
                     env,
                     Some(fmi3_logger),
-                    None,
                 )
             } else {
                 fmi2Instantiate(name.as_ptr(), 1, token.as_ptr(), null(), &*cb, 0, 0)

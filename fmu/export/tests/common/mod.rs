@@ -94,3 +94,40 @@ pub fn cstr(s: &str) -> CString {
 /// The project's seeded PRNG, so random tests are reproducible.
 #[allow(unused_imports)] // each test binary that includes this module uses a part of it
 pub use prng::SplitMix64 as Rng;
+
+/// `fmi3InstantiateCoSimulation` of this test binary's exports (every
+/// test that uses this module calls `export_fmi!`), as the tests call it:
+/// not visible, no resource location, no required intermediate variables,
+/// no early return, no intermediate-update callback; `env` is handed back
+/// to `logger`.
+///
+/// # Safety
+/// `env` must stay valid for the instance's life (or `logger` be `None`).
+pub unsafe fn instantiate_cs3(
+    name: &str,
+    token: &str,
+    logging_on: bool,
+    event_mode: bool,
+    env: *mut c_void,
+    logger: fmu_export::fmi_abi::fmi3::fmi3LogMessageCallback,
+) -> fmu_export::fmi_abi::fmi3::fmi3Instance {
+    let (name, token) = (cstr(name), cstr(token));
+    // SAFETY: NUL-terminated strings that live through the call, null for
+    // the optional pointers with a zero count; `env` is the caller's contract.
+    unsafe {
+        crate::__fmi3_exports::fmi3InstantiateCoSimulation(
+            name.as_ptr(),
+            token.as_ptr(),
+            std::ptr::null(),
+            false,
+            logging_on,
+            event_mode,
+            false,
+            std::ptr::null(),
+            0,
+            env,
+            logger,
+            None,
+        )
+    }
+}
