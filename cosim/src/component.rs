@@ -30,6 +30,10 @@ pub enum ComponentError {
     /// An in-process model's description (its table or the XML made of it).
     #[error("in-process model {model}: {message}")]
     Description { model: String, message: String },
+    /// A component of another kind (a test double, a model of the caller's)
+    /// that failed, with its reason.
+    #[error("{instance}: {message}")]
+    Failed { instance: String, message: String },
     /// A value of a type the component does not have.
     #[error("{instance}: variable \"{variable}\": {message}")]
     Value {

@@ -57,7 +57,7 @@ struct Parameter {
 }
 
 pub struct Controller {
-    model: Box<dyn Model>,
+    model: Model,
     inputs: Group,
     volts: Group,
     logged: Group,
@@ -89,14 +89,11 @@ impl Controller {
     /// variable the loop moves. The FMU's own `t_s` is left alone: the
     /// session refuses to start when it differs from the loop period
     /// (`session::check_controller`), it is never overridden silently.
-    pub fn new(
-        mut model: Box<dyn Model>,
-        parameters: &toml::Table,
-    ) -> Result<Controller, ModelError> {
-        apply_parameters(model.as_mut(), parameters)?;
+    pub fn new(mut model: Model, parameters: &toml::Table) -> Result<Controller, ModelError> {
+        apply_parameters(&mut model, parameters)?;
         let names = |a: &[&str]| a.iter().map(|s| s.to_string()).collect::<Vec<_>>();
-        let inputs = Group::new(model.as_ref(), &names(&*INPUTS))?;
-        let volts = Group::new(model.as_ref(), &names(&*VOLTS))?;
+        let inputs = Group::new(&model, &names(&*INPUTS))?;
+        let volts = Group::new(&model, &names(&*VOLTS))?;
         let logged_names: Vec<String> = model
             .variables()
             .iter()
@@ -105,7 +102,7 @@ impl Controller {
             })
             .map(|v| v.name.clone())
             .collect();
-        let logged = Group::new(model.as_ref(), &logged_names)?;
+        let logged = Group::new(&model, &logged_names)?;
         // Parameters (e.g. `avoidance`, which `harness report` labels runs by)
         // are constant: read once after initialisation, logged on every row.
         let param_names: Vec<String> = model
@@ -114,7 +111,7 @@ impl Controller {
             .filter(|v| v.role == Role::Parameter && v.kind != crate::model::Kind::Other)
             .map(|v| v.name.clone())
             .collect();
-        let mut params = Group::new(model.as_ref(), &param_names)?;
+        let mut params = Group::new(&model, &param_names)?;
         let n = logged.len();
         let parameters = param_names
             .iter()
@@ -129,7 +126,7 @@ impl Controller {
             .collect::<Result<Vec<_>, _>>()?;
         model.initialize(0.0)?;
         let mut log_values = vec![f64::NAN; n + params.len()];
-        params.get(model.as_mut(), &mut log_values[n..])?;
+        params.get(&mut model, &mut log_values[n..])?;
         let mut log_names = logged.names.clone();
         log_names.extend(param_names);
         let position = |n: &str| logged.names.iter().position(|m| m == n);
@@ -178,14 +175,14 @@ impl Controller {
                 v[12 + i] = reference.pose[i];
             }
         }
-        self.inputs.set(self.model.as_mut(), &self.input_values)?;
+        self.inputs.set(&mut self.model, &self.input_values)?;
         self.model.do_step(t, h)?;
         let mut u = [0.0; 4];
-        self.volts.get(self.model.as_mut(), &mut u)?;
+        self.volts.get(&mut self.model, &mut u)?;
         self.u = u;
         let n = self.logged.len();
         self.logged
-            .get(self.model.as_mut(), &mut self.log_values[..n])?;
+            .get(&mut self.model, &mut self.log_values[..n])?;
         self.stepped = true;
         Ok(u)
     }

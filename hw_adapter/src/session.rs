@@ -134,11 +134,9 @@ pub fn open_controller_in_process(cfg: &Config) -> Result<Controller, SessionErr
         path: shown.clone(),
         source,
     })?;
-    Controller::new(Box::new(model), &cfg.controller.parameters).map_err(|source| {
-        SessionError::Controller {
-            path: shown,
-            source,
-        }
+    Controller::new(model, &cfg.controller.parameters).map_err(|source| SessionError::Controller {
+        path: shown,
+        source,
     })
 }
 

@@ -18,7 +18,7 @@ fn controller_fmu_runs_live_on_the_loopback_robot() {
     let _g = daq_lock();
     let (rig, cfg, mut backend) = loopback_robot(RigOptions::default());
     let model = FmuModel::open(&fmu, "controller").unwrap();
-    let mut ctl = Controller::new(Box::new(model), &toml::Table::new()).unwrap();
+    let mut ctl = Controller::new(model, &toml::Table::new()).unwrap();
     let cols = ctl.log_columns();
     for c in [
         "controller.x_a",

@@ -7,12 +7,14 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::sync::{Mutex, MutexGuard, OnceLock};
 
+use cosim::{AnyComponent, Component, ComponentError};
+use fmi_import::{DoStepOutcome, StepEnd};
 use hw_adapter::config::Config;
 use hw_adapter::controller::Controller;
 use hw_adapter::loopback::{
     bodies_at, NatNetScene, NatNetServer, NatNetServerOptions, RdtScene, RdtServer,
 };
-use hw_adapter::model::{Kind, Model, ModelError, Role, VarInfo};
+use hw_adapter::model::{Kind, Model, Role, VarInfo};
 use hw_adapter::natnet::wire::Version;
 use hw_adapter::robot_io::RobotIo;
 use hw_adapter::runner::RunOptions;
@@ -329,35 +331,36 @@ impl PdDouble {
     }
 }
 
-impl Model for PdDouble {
+impl PdDouble {
+    fn failed(&self, t: f64, reason: String) -> ComponentError {
+        ComponentError::Failed {
+            instance: "pd-double".into(),
+            message: format!("doStep at t = {t} s: {reason}"),
+        }
+    }
+}
+
+impl Component for PdDouble {
     fn name(&self) -> &str {
         "pd-double"
     }
-    fn variables(&self) -> &[VarInfo] {
-        &self.vars
-    }
-    fn set_start(&mut self, name: &str, value: &toml::Value) -> Result<(), ModelError> {
-        let i = self.find(name)?.vr as usize;
-        self.values[i] = value.as_float().unwrap_or(0.0);
+    fn enter_initialization_mode(
+        &mut self,
+        _tolerance: Option<f64>,
+        _start_time: f64,
+        _stop_time: Option<f64>,
+    ) -> Result<(), ComponentError> {
         Ok(())
     }
-    fn initialize(&mut self, _t0: f64) -> Result<(), ModelError> {
+    fn exit_initialization_mode(&mut self) -> Result<(), ComponentError> {
         Ok(())
     }
-    fn do_step(&mut self, t: f64, h: f64) -> Result<(), ModelError> {
+    fn do_step(&mut self, t: f64, h: f64) -> Result<DoStepOutcome, ComponentError> {
         if (t - self.time).abs() > 1e-9 {
-            return Err(ModelError::Step {
-                model: "pd-double".into(),
-                time: t,
-                reason: format!("expected t = {}", self.time),
-            });
+            return Err(self.failed(t, format!("expected t = {}", self.time)));
         }
         if self.fail_at_step == Some(self.steps) {
-            return Err(ModelError::Step {
-                model: "pd-double".into(),
-                time: t,
-                reason: "injected failure".into(),
-            });
+            return Err(self.failed(t, "injected failure".into()));
         }
         for &(at, target) in &self.retarget {
             if at == self.steps {
@@ -372,27 +375,39 @@ impl Model for PdDouble {
         }
         self.steps += 1;
         self.time = t + h;
+        Ok(DoStepOutcome {
+            end: StepEnd::Completed,
+            last_successful_time: self.time,
+            event_handling_needed: false,
+        })
+    }
+    fn terminate(&mut self) -> Result<(), ComponentError> {
         Ok(())
     }
-    fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> Result<(), ModelError> {
+    fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> Result<(), ComponentError> {
         for (o, &v) in out.iter_mut().zip(vrs) {
             *o = self.values[v as usize];
         }
         Ok(())
     }
-    fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Result<(), ModelError> {
+    fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Result<(), ComponentError> {
         for (&v, &x) in vrs.iter().zip(values) {
             self.values[v as usize] = x;
         }
         Ok(())
     }
-    fn get_integer(&mut self, _: &[u32], _: &mut [i32]) -> Result<(), ModelError> {
+    fn get_integer(&mut self, _: &[u32], _: &mut [i32]) -> Result<(), ComponentError> {
         Ok(())
     }
-    fn get_boolean(&mut self, _: &[u32], _: &mut [bool]) -> Result<(), ModelError> {
+    fn set_integer(&mut self, _: &[u32], _: &[i32]) -> Result<(), ComponentError> {
+        Err(self.failed(self.time, "has no Integer variables".into()))
+    }
+    fn get_boolean(&mut self, _: &[u32], _: &mut [bool]) -> Result<(), ComponentError> {
         Ok(())
     }
-    fn terminate(&mut self) {}
+    fn set_boolean(&mut self, _: &[u32], _: &[bool]) -> Result<(), ComponentError> {
+        Err(self.failed(self.time, "has no Boolean variables".into()))
+    }
 }
 
 /// A packaged FMU (FMI 2.0) from dist/; the test command builds dist/ with
@@ -453,7 +468,9 @@ pub fn run_for(duration_s: f64) -> RunOptions {
 
 /// The loop's controller around a controller double, at the config's 10 ms period.
 pub fn pd_controller(pd: PdDouble) -> Controller {
-    Controller::new(Box::new(pd), &toml::Table::new()).unwrap()
+    let vars = pd.vars.clone();
+    let model = Model::from_component("pd-double", AnyComponent::InProcess(Box::new(pd)), vars);
+    Controller::new(model, &toml::Table::new()).unwrap()
 }
 
 /// The loopback sensors and the stand-in cards behind one robot backend.
