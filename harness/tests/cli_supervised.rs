@@ -272,3 +272,55 @@ fn a_hung_fmu_is_ended_by_a_second_sigint_and_its_rows_are_kept() {
     assert!(err.contains("the 501 rows up to t = 0.5 s"), "{err}");
     check_rows(&std::fs::read_to_string(&out).unwrap(), 501);
 }
+
+#[cfg(target_os = "linux")]
+#[test]
+fn the_simulation_process_ends_with_a_supervisor_killed_outright() {
+    use std::time::Duration;
+    let dir = common::temp_dir("supervised_orphan");
+    let mut parent = Command::new(env!("CARGO_BIN_EXE_harness"))
+        .arg("run")
+        .arg(common::fmu("CSource2"))
+        .args(["--stop-time", "1e7", "--step", "1e-3", "--output"])
+        .arg(dir.join("out.csv"))
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    let pid = parent.id();
+    let mut child = None;
+    for _ in 0..400 {
+        child = std::fs::read_to_string(format!("/proc/{pid}/task/{pid}/children"))
+            .ok()
+            .and_then(|k| k.split_whitespace().next().map(str::to_string));
+        if child.is_some() {
+            break;
+        }
+        std::thread::sleep(Duration::from_millis(25));
+    }
+    let child = child.expect("the simulation process started");
+    parent.kill().unwrap();
+    parent.wait().unwrap();
+    // Gone, or a zombie waiting to be reaped by init: not running on.
+    let running = || {
+        std::fs::read_to_string(format!("/proc/{child}/stat"))
+            .ok()
+            .and_then(|s| {
+                s.rsplit(')')
+                    .next()?
+                    .split_whitespace()
+                    .next()
+                    .map(str::to_string)
+            })
+            .is_some_and(|state| state != "Z" && state != "X")
+    };
+    for _ in 0..200 {
+        if !running() {
+            break;
+        }
+        std::thread::sleep(Duration::from_millis(25));
+    }
+    assert!(
+        !running(),
+        "the simulation process {child} kept running without its supervisor"
+    );
+}

@@ -136,6 +136,8 @@ pub fn run(
     interrupt::install_counting(false);
     let where_ = output.describe();
     let fd = output.raw_fd();
+    // SAFETY: getpid only reads.
+    let parent = unsafe { libc::getpid() };
     // SAFETY: the process is single-threaded (checked above), so the child
     // gets a consistent copy of every lock and of the allocator; it runs the
     // simulation and ends with `_exit` (see `child`), never returning here.
@@ -157,6 +159,7 @@ pub fn run(
             prog,
             &where_,
             output.format(),
+            parent,
         );
     }
     close(write_end);
@@ -195,7 +198,19 @@ fn child(
     prog: &str,
     where_: &str,
     format: Format,
+    parent: libc::pid_t,
 ) -> ! {
+    // A supervisor killed outright (SIGKILL) takes the simulation with it
+    // rather than leaving it running unwatched.
+    #[cfg(target_os = "linux")]
+    // SAFETY: prctl with PR_SET_PDEATHSIG takes a signal number and changes
+    // nothing else; getppid only reads.
+    unsafe {
+        libc::prctl(libc::PR_SET_PDEATHSIG, libc::SIGKILL);
+        if libc::getppid() != parent {
+            libc::_exit(1);
+        }
+    }
     // Restarted system calls here: the FMUs' reads and writes should not
     // see EINTR because a signal was forwarded.
     interrupt::install_counting(true);
