@@ -2,6 +2,8 @@
 //! project's default plant and patient), asserted on the files it writes.
 //! Run with `--release` (as CI does): four 60 s closed-loop runs.
 
+mod support;
+
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -286,12 +288,7 @@ fn bad_settings_are_named() {
 /// dist` has written it): the paper's result with the FMUs too.
 #[test]
 fn co_simulation_of_the_ssp_shows_the_papers_result() {
-    let ssp = Path::new(env!("CARGO_MANIFEST_DIR")).join("../dist/systems/knee_rotation.ssp");
-    assert!(
-        ssp.exists(),
-        "{} is missing: the test command builds it with `cargo xtask dist` before the tests",
-        ssp.display()
-    );
+    let ssp = support::dist_ssp();
     let out = out_dir("cosim");
     let o = Command::new(env!("CARGO_BIN_EXE_harness"))
         .args([

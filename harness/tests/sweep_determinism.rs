@@ -2,8 +2,12 @@
 //! seeded random sensor-noise seed), run with one and with three threads and
 //! as two shards merged, give byte-identical rows. Run with `--release`.
 
-use std::path::{Path, PathBuf};
+mod support;
+
+use std::path::Path;
 use std::process::Command;
+
+use support::{dist_ssp, ok, run, scratch as dir};
 
 const SPEC: &str = r#"
 name = "omega-lim-effort-test"
@@ -23,25 +27,7 @@ y = "leg.effort_scale"
 "#;
 
 fn harness(args: &[&str], dir: &Path) -> String {
-    let o = Command::new(env!("CARGO_BIN_EXE_harness"))
-        .args(args)
-        .current_dir(dir)
-        .output()
-        .unwrap();
-    assert!(
-        o.status.success(),
-        "harness {args:?}: {}\n{}",
-        String::from_utf8_lossy(&o.stdout),
-        String::from_utf8_lossy(&o.stderr)
-    );
-    String::from_utf8_lossy(&o.stdout).into_owned()
-}
-
-fn dir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("harness-sweep-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
+    ok(run(args, dir), "harness")
 }
 
 #[test]
@@ -234,12 +220,7 @@ fn merge_rejects_duplicates_and_gaps_and_specs_are_checked() {
 /// xtask dist` has written it): deterministic over threads, FMU names.
 #[test]
 fn a_co_simulation_sweep_is_deterministic_too() {
-    let ssp = Path::new(env!("CARGO_MANIFEST_DIR")).join("../dist/systems/knee_rotation.ssp");
-    assert!(
-        ssp.exists(),
-        "{} is missing: the test command builds it with `cargo xtask dist` before the tests",
-        ssp.display()
-    );
+    let ssp = dist_ssp();
     let d = dir("cosim");
     let spec = format!(
         "name = \"cosim\"\nsystem = {:?}\nstop_time = 12.0\nvariants = [\"conventional\", \"complemented\"]\n[grid]\n\"leg.effort_scale\" = [0.6, 1.4]\n\"robot.coulomb_scale\" = [1.0, 2.0]\n",

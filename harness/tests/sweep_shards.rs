@@ -4,46 +4,16 @@
 //! reuses the finished runs of an interrupted shard's journal (dropping a
 //! line cut mid-write), giving the same bytes. Run with `--release`.
 
+mod support;
+
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+
+use support::{ok, run as harness, scratch, text};
 
 fn spec(efforts: &str) -> String {
     format!(
         "name = \"shards-test\"\nstop_time = 4.0\nvariants = [\"conventional\", \"complemented\"]\n\
          [grid]\n\"controller.Omega_lim\" = [2.0, 3.0]\n\"leg.effort_scale\" = {efforts}\n"
-    )
-}
-
-fn dir() -> PathBuf {
-    let d = std::env::temp_dir().join(format!("harness-shards-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
-
-fn harness(args: &[&str], cwd: &Path) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_harness"))
-        .args(args)
-        .current_dir(cwd)
-        .output()
-        .unwrap()
-}
-
-fn ok(o: Output) -> String {
-    assert!(
-        o.status.success(),
-        "{}\n{}",
-        String::from_utf8_lossy(&o.stdout),
-        String::from_utf8_lossy(&o.stderr)
-    );
-    String::from_utf8_lossy(&o.stdout).into_owned()
-}
-
-fn text(o: &Output) -> String {
-    format!(
-        "{}{}",
-        String::from_utf8_lossy(&o.stdout),
-        String::from_utf8_lossy(&o.stderr)
     )
 }
 
@@ -53,26 +23,32 @@ fn read(p: PathBuf) -> String {
 
 #[test]
 fn status_merge_and_resume_over_shard_files() {
-    let d = dir();
+    let d = scratch("shards");
     std::fs::write(d.join("spec.toml"), spec("[0.8, 1.2]")).unwrap();
     std::fs::write(d.join("other.toml"), spec("[0.8, 1.3]")).unwrap();
-    ok(harness(
-        &["sweep", "spec.toml", "--out", "full", "--jobs", "2"],
-        &d,
-    ));
+    ok(
+        harness(&["sweep", "spec.toml", "--out", "full", "--jobs", "2"], &d),
+        "harness",
+    );
     let full = read(d.join("full/rows.csv"));
     assert_eq!(full.lines().count(), 9);
     for i in [0, 1, 3] {
         let shard = format!("{i}/4");
-        ok(harness(
-            &["sweep", "spec.toml", "--out", "sh", "--shard", &shard],
-            &d,
-        ));
+        ok(
+            harness(
+                &["sweep", "spec.toml", "--out", "sh", "--shard", &shard],
+                &d,
+            ),
+            "harness",
+        );
     }
-    ok(harness(
-        &["sweep", "spec.toml", "--out", "ref", "--shard", "2/4"],
-        &d,
-    ));
+    ok(
+        harness(
+            &["sweep", "spec.toml", "--out", "ref", "--shard", "2/4"],
+            &d,
+        ),
+        "harness",
+    );
 
     // A gap: shard 2 (runs 2 and 6) is missing.
     let status = |d: &Path| harness(&["sweep", "status", "sh", "--spec", "spec.toml"], d);
@@ -87,18 +63,21 @@ fn status_merge_and_resume_over_shard_files() {
         "{t}"
     );
     let missing = |n: &str| {
-        ok(harness(
-            &[
-                "sweep",
-                "status",
-                "sh",
-                "--spec",
-                "spec.toml",
-                "--missing-shards",
-                n,
-            ],
-            &d,
-        ))
+        ok(
+            harness(
+                &[
+                    "sweep",
+                    "status",
+                    "sh",
+                    "--spec",
+                    "spec.toml",
+                    "--missing-shards",
+                    n,
+                ],
+                &d,
+            ),
+            "harness",
+        )
     };
     assert_eq!(missing("4"), "2\n");
     assert_eq!(missing("2"), "0\n");
@@ -134,10 +113,13 @@ fn status_merge_and_resume_over_shard_files() {
     std::fs::remove_file(d.join("sh/shard-0-of-2.csv")).unwrap();
 
     // Another sweep's shard under the right name is rejected, and not overwritten by --resume.
-    ok(harness(
-        &["sweep", "other.toml", "--out", "other", "--shard", "2/4"],
-        &d,
-    ));
+    ok(
+        harness(
+            &["sweep", "other.toml", "--out", "other", "--shard", "2/4"],
+            &d,
+        ),
+        "harness",
+    );
     std::fs::copy(
         d.join("other/shard-2-of-4.csv"),
         d.join("sh/shard-2-of-4.csv"),
@@ -202,27 +184,30 @@ fn status_merge_and_resume_over_shard_files() {
     );
     assert_eq!(read(d.join("sh/shard-2-of-4.csv")), reference);
     assert!(!d.join("sh/shard-2-of-4.csv.partial").exists());
-    let t = ok(harness(
-        &[
-            "sweep",
-            "spec.toml",
-            "--out",
-            "sh",
-            "--shard",
-            "2/4",
-            "--resume",
-        ],
-        &d,
-    ));
+    let t = ok(
+        harness(
+            &[
+                "sweep",
+                "spec.toml",
+                "--out",
+                "sh",
+                "--shard",
+                "2/4",
+                "--resume",
+            ],
+            &d,
+        ),
+        "harness",
+    );
     assert!(t.contains("complete (2 runs), nothing to run"), "{t}");
 
     // Complete: status succeeds, the merge equals the one-process sweep.
-    let t = ok(status(&d));
+    let t = ok(status(&d), "harness");
     assert!(
         t.contains("present: 8 of 8") && t.contains("missing: none"),
         "{t}"
     );
-    ok(merge(&shards(&[0, 1, 2, 3]), &[]));
+    ok(merge(&shards(&[0, 1, 2, 3]), &[]), "harness");
     assert_eq!(read(d.join("merged.csv")), full);
     // Only whole files are left: no temporary files of the atomic writes.
     for e in std::fs::read_dir(d.join("sh")).unwrap().flatten() {

@@ -8,12 +8,15 @@
 //! runs the cancelled task had finished. Run with `--release --include-ignored`
 //! after `cargo xtask dist` (as `scripts/test.sh` does).
 
+mod support;
+
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Command;
 use std::sync::Mutex;
 use std::time::{Duration, Instant};
 
 use harness::sweep::slurm::{describe, Slurm};
+use support::{dist_ssp as ssp, ok, run as harness, scratch as dir};
 
 /// The cluster is shared: one Slurm test at a time.
 static CLUSTER: Mutex<Option<PathBuf>> = Mutex::new(None);
@@ -43,41 +46,6 @@ fn cluster_up(slot: &mut Option<PathBuf>) -> PathBuf {
         .unwrap_or_else(|| panic!("slurm-up.sh printed no SLURM_CONF: {stdout}"));
     *slot = Some(PathBuf::from(conf));
     PathBuf::from(conf)
-}
-
-fn ssp() -> PathBuf {
-    let p = root().join("dist/systems/knee_rotation.ssp");
-    assert!(
-        p.is_file(),
-        "{} missing: run `cargo xtask dist` first",
-        p.display()
-    );
-    p
-}
-
-fn dir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("harness-slurm-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
-
-fn ok(o: Output, what: &str) -> String {
-    assert!(
-        o.status.success(),
-        "{what}: {}\n{}",
-        String::from_utf8_lossy(&o.stdout),
-        String::from_utf8_lossy(&o.stderr)
-    );
-    String::from_utf8_lossy(&o.stdout).into_owned()
-}
-
-fn harness(args: &[&str], cwd: &Path) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_harness"))
-        .args(args)
-        .current_dir(cwd)
-        .output()
-        .unwrap()
 }
 
 /// `harness/slurm/submit.sh SPEC N OUT`: (array job id if any, merge job id).
