@@ -11,6 +11,17 @@ pub struct SensorValue {
     pub fault: Option<Fault>,
 }
 
+impl Reading {
+    /// Each sensor's value with the sensor's name.
+    pub fn sensors(&self) -> [(&'static str, &SensorValue); 3] {
+        [
+            ("encoders", &self.q_c),
+            ("motion capture", &self.x_c),
+            ("F/T sensor", &self.f_c),
+        ]
+    }
+}
+
 impl SensorValue {
     pub fn ok(value: [f64; 4]) -> SensorValue {
         SensorValue { value, fault: None }
@@ -43,6 +54,13 @@ pub trait Backend {
     fn name(&self) -> &'static str;
     /// Samples every sensor at the start of a cycle at loop time `t` (s).
     fn read(&mut self, t: f64) -> Reading;
+    /// Samples every sensor while the start waits for the first valid
+    /// sample of each (before the first cycle, drives at zero). None: the
+    /// backend's readings are valid from the first cycle on (the
+    /// simulation), nothing to wait for.
+    fn read_before_start(&mut self) -> Option<Reading> {
+        None
+    }
     /// Writes the four drive voltages (already limited by the safety layer).
     fn write(&mut self, volts: [f64; 4]) -> Result<(), Fault>;
     /// Whether `write` reaches real drives (then a watchdog process guards

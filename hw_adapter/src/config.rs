@@ -262,10 +262,19 @@ pub enum Backend {
 pub struct IoConfig {
     #[serde(default = "default_backend")]
     pub backend: Backend,
+    /// How long the start waits for a valid sample of every sensor
+    /// (encoders, motion capture, F/T) before the first cycle (s); nothing
+    /// is written to the drives but zero until then, and a sensor still
+    /// without one at the end is `sensors_not_ready`, the run does not start.
+    #[serde(default = "default_sensor_ready_timeout")]
+    pub sensor_ready_timeout_s: f64,
 }
 
 fn default_backend() -> Backend {
     Backend::Sim
+}
+fn default_sensor_ready_timeout() -> f64 {
+    1.0
 }
 
 /// The servo amplifiers: force per volt of each actuator.

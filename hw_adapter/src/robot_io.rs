@@ -98,6 +98,11 @@ impl Backend for RobotIo {
             f_c: self.ft.poll(now),
         }
     }
+    fn read_before_start(&mut self) -> Option<Reading> {
+        // Streams that are not yet flowing (the first NatNet frame or RDT
+        // record after the start request) are what the start waits for.
+        Some(self.read(0.0))
+    }
     fn write(&mut self, volts: [f64; 4]) -> Result<(), Fault> {
         self.daq.write_volts(volts).map_err(|e| Fault::DriveWrite {
             detail: e.to_string(),

@@ -158,6 +158,60 @@ pub enum RunError {
     Watchdog(std::io::Error),
     #[error(transparent)]
     Control(#[from] LiveError),
+    #[error("sensors not ready: no valid sample within io.sensor_ready_timeout_s = {timeout_s} s: {detail}")]
+    SensorsNotReady { timeout_s: f64, detail: String },
+    #[error("{0} received while waiting for the sensors; the loop never ran")]
+    StoppedBeforeStart(&'static str),
+}
+
+/// Waits, before the first cycle and with the drives at zero, until one
+/// reading has a valid value of every sensor (a stream's first frame may
+/// arrive some milliseconds after its start request; the loop must not
+/// begin on "no sample yet"). Bounded by `timeout_s`; on expiry the error
+/// names each sensor without a valid value, its last fault and, when that
+/// is only "stale", the last other fault it gave (e.g. every frame
+/// malformed), which says why.
+fn await_sensors(
+    backend: &mut dyn Backend,
+    timeout_s: f64,
+    stop_signal: &dyn Fn() -> Option<&'static str>,
+) -> Result<(), RunError> {
+    let begin = clock::now_ns();
+    let timeout_ns = (timeout_s * 1e9).round() as i64;
+    let mut cause: [Option<Fault>; 3] = [None, None, None];
+    loop {
+        let Some(reading) = backend.read_before_start() else {
+            return Ok(());
+        };
+        let sensors = reading.sensors();
+        if sensors.iter().all(|(_, v)| v.is_ok()) {
+            return Ok(());
+        }
+        for ((_, v), c) in sensors.iter().zip(&mut cause) {
+            if let Some(f) = v.fault.as_ref().filter(|f| !f.is_stale()) {
+                *c = Some(f.clone());
+            }
+        }
+        if let Some(sig) = stop_signal() {
+            return Err(RunError::StoppedBeforeStart(sig));
+        }
+        if clock::now_ns() - begin >= timeout_ns {
+            let detail = sensors
+                .iter()
+                .zip(&cause)
+                .filter_map(|((name, v), c)| {
+                    let f = v.fault.as_ref()?;
+                    Some(match c {
+                        Some(c) if f.is_stale() => format!("{name}: {f}, after {c}"),
+                        _ => format!("{name}: {f}"),
+                    })
+                })
+                .collect::<Vec<_>>()
+                .join("; ");
+            return Err(RunError::SensorsNotReady { timeout_s, detail });
+        }
+        std::thread::sleep(Duration::from_millis(1));
+    }
 }
 
 /// The robot.* columns of the measured signals, in the order of Reading.
@@ -248,6 +302,14 @@ pub fn run_live(
     let gravity = Gravity::from_config(&cfg.safety, |p| cfg.resolve(std::path::Path::new(p)))
         .map_err(RunError::Geometry)?;
     let mut safety = Safety::new(&cfg.safety, gravity, cfg.drives.newton_per_volt, period);
+    let stop_signal = || {
+        if opts.handle_signals {
+            signals::stop_signal()
+        } else {
+            None
+        }
+    };
+    await_sensors(backend, cfg.io.sensor_ready_timeout_s, &stop_signal)?;
     // The watchdog is forked before the log thread exists and before any
     // volts but zero are written; it shares the open output card.
     let watchdog = if backend.drives_hardware() {
@@ -286,13 +348,6 @@ pub fn run_live(
         }
     };
     let mut live = server.as_mut().map(|(_, side)| side);
-    let stop_signal = || {
-        if opts.handle_signals {
-            signals::stop_signal()
-        } else {
-            None
-        }
-    };
     let mut step: u64 = 0;
     let mut missed: u64 = 0;
     let mut slot: i64 = 1;

@@ -59,6 +59,10 @@ impl SessionError {
             SessionError::Run(RunError::Control(e)) => Fault::ControlSocket {
                 detail: e.to_string(),
             },
+            SessionError::Run(e @ RunError::SensorsNotReady { .. }) => Fault::SensorsNotReady {
+                detail: e.to_string(),
+            },
+            SessionError::Run(RunError::StoppedBeforeStart(signal)) => Fault::Signal { signal },
             e @ (SessionError::Run(_)
             | SessionError::Hosted(_)
             | SessionError::Inconsistent { .. }

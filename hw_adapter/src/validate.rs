@@ -317,6 +317,11 @@ pub fn check(cfg: &Config) -> Check {
         positive(0.05, "m"),
     )?;
 
+    real(
+        "io.sensor_ready_timeout_s",
+        cfg.io.sensor_ready_timeout_s,
+        closed(period, 10.0, "s (one loop period to 10 s)"),
+    )?;
     match cfg.io.backend {
         Backend::Sim if cfg.sim.is_none() => return Err(missing("sim", "sim")),
         Backend::Robot => {

@@ -84,8 +84,15 @@ fn sim_backend_runs_the_three_fmus_in_real_time() {
     ] {
         dist(name);
     }
-    let cfg = Config::from_file(&PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("config/sim.toml"))
-        .unwrap();
+    let mut cfg =
+        Config::from_file(&PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("config/sim.toml"))
+            .unwrap();
+    // The shipped one-period step deadline is for a real-time robot PC; on
+    // a shared, possibly loaded test machine without SCHED_FIFO a stall of
+    // the hosted controller is a real `controller_hung`. This test is about
+    // the three FMUs running together, so it gives the host the longest
+    // deadline allowed (the loop's side reads it; see `Timing::Loaded`).
+    cfg.controller.step_deadline_s = Some(common::LOADED_STEP_DEADLINE_S);
     let log = scratch("sim-e2e.csv");
     let opts = run_for(3.0);
     let s = hw_adapter::session::run(&cfg, &opts, Some(&log)).unwrap();

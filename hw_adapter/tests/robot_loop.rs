@@ -8,12 +8,12 @@ mod common;
 
 use common::{
     daq_lock, free_udp_port, loopback_robot, pd_controller, robot_config, run_for, scratch, Log,
-    PdDouble, Rig, RigOptions, NPV, Q_NEUTRAL,
+    PdDouble, Rig, RigOptions, Timing, NPV, Q_NEUTRAL,
 };
 use hw_adapter::loopback::{bodies_at, RdtScene};
 use hw_adapter::natnet::wire::Version;
 use hw_adapter::robot_io::RobotIo;
-use hw_adapter::runner::{self, CycleHook, Summary};
+use hw_adapter::runner::{self, CycleHook, RunError, Summary};
 use hw_adapter::safety::Safety;
 
 struct Hook<'a> {
@@ -38,12 +38,24 @@ fn run(
     inject: impl FnMut(&Rig) + 'static,
     tweak: impl FnOnce(&mut PdDouble),
 ) -> (Summary, Log, Option<usize>) {
+    run_timed(name, cycles, Timing::Loaded, inject, tweak)
+}
+
+/// `run` with the sensor ages of `timing`.
+fn run_timed(
+    name: &str,
+    cycles: u64,
+    timing: Timing,
+    inject: impl FnMut(&Rig) + 'static,
+    tweak: impl FnOnce(&mut PdDouble),
+) -> (Summary, Log, Option<usize>) {
     let _g = daq_lock();
     let (rig, cfg, mut backend) = loopback_robot(RigOptions {
         rdt: RdtScene {
             counts: [1_000_000, 0, -2_000_000, 0, 0, 500_000],
             ..RdtScene::default()
         },
+        timing,
         ..RigOptions::default()
     });
     let mut pd = PdDouble::new([
@@ -144,9 +156,10 @@ fn tracking_lost_holds_position() {
 
 #[test]
 fn silent_mocap_stream_holds_within_the_watchdog() {
-    let (s, l, first) = run(
+    let (s, l, first) = run_timed(
         "silent",
         40,
+        Timing::Strict,
         |r| r.natnet.set(|sc| sc.silent = true),
         |_| {},
     );
@@ -173,7 +186,14 @@ fn malformed_mocap_packets_hold() {
 
 #[test]
 fn mocap_packet_loss_within_the_watchdog_is_tolerated() {
-    let (s, _l, first) = run("loss", 40, |r| r.natnet.set(|sc| sc.drop_every = 3), |_| {});
+    // Every third frame of 120 Hz dropped: 25 ms gaps inside the 50 ms age.
+    let (s, _l, first) = run_timed(
+        "loss",
+        40,
+        Timing::Strict,
+        |r| r.natnet.set(|sc| sc.drop_every = 3),
+        |_| {},
+    );
     assert_eq!(first, None, "{:?}", s.fault_details);
 }
 
@@ -277,25 +297,92 @@ fn run_estop() -> (Summary, Log, Option<usize>) {
 
 #[test]
 fn a_version_mismatch_is_a_named_malformed_fault_not_a_wrong_pose() {
-    // Server streams 3.1 while the config pins 4.1: every frame is rejected.
+    // Server streams 3.1 while the config pins 4.1: every frame is rejected,
+    // so motion capture never has a valid sample and the loop never starts.
     let _g = daq_lock();
-    let (_rig, cfg, mut backend) = loopback_robot(RigOptions {
+    let (rig, mut cfg, mut backend) = loopback_robot(RigOptions {
         natnet_version: Version::new(3, 1),
         ..RigOptions::default()
     });
+    cfg.io.sensor_ready_timeout_s = 0.2;
     let mut ctl = pd_controller(PdDouble::new(Q_NEUTRAL));
     let opts = run_for(0.1);
-    let s = runner::run(
+    let log = scratch(&format!("loop-mismatch-{}.csv", free_udp_port()));
+    let begin = std::time::Instant::now();
+    let err = runner::run(
         &cfg,
         &mut backend,
         &mut ctl,
         &opts,
-        None,
+        Some(&log),
         &mut runner::NoHook,
     )
-    .unwrap();
-    assert_eq!(s.faults, vec!["mocap_malformed"]);
-    assert_eq!(s.fault_details[0].cycle, 0, "refused from the first cycle");
+    .unwrap_err();
+    let waited = begin.elapsed().as_secs_f64();
+    let RunError::SensorsNotReady { timeout_s, detail } = &err else {
+        panic!("{err}");
+    };
+    assert_eq!(*timeout_s, 0.2);
+    assert!(
+        detail.starts_with("motion capture: mocap_") && detail.contains("mocap_malformed: "),
+        "{err}"
+    );
+    assert!(
+        !detail.contains("encoders") && !detail.contains("F/T"),
+        "{err}"
+    );
+    assert!((0.2..1.0).contains(&waited), "waited {waited} s");
+    assert!(
+        !log.exists(),
+        "no cycle ran (the log is created just before the first)"
+    );
+    drop(backend);
+    for ch in 0..4 {
+        assert_eq!(rig.fake.ao_volts(ch), 0.0, "channel {ch} never energised");
+    }
+}
+
+#[test]
+fn the_first_cycle_waits_for_a_late_motion_capture_stream() {
+    // The first NatNet frame comes 150 ms after the backend opened (Motive
+    // starting its stream late); the F/T stream and the encoders are there.
+    // The loop must start on a valid pose, not fault on "no frame yet".
+    let _g = daq_lock();
+    let (rig, cfg, mut backend) = loopback_robot(RigOptions {
+        natnet_silent: true,
+        ..RigOptions::default()
+    });
+    assert_eq!(cfg.io.sensor_ready_timeout_s, 1.0, "the default");
+    let log = scratch(&format!("loop-late-{}.csv", free_udp_port()));
+    let mut ctl = pd_controller(PdDouble::new(Q_NEUTRAL));
+    let begin = std::time::Instant::now();
+    let s = std::thread::scope(|scope| {
+        scope.spawn(|| {
+            std::thread::sleep(std::time::Duration::from_millis(150));
+            rig.natnet.set(|sc| sc.silent = false);
+        });
+        runner::run(
+            &cfg,
+            &mut backend,
+            &mut ctl,
+            &run_for(0.2),
+            Some(&log),
+            &mut runner::NoHook,
+        )
+        .unwrap()
+    });
+    assert!(
+        begin.elapsed().as_secs_f64() >= 0.15 + 0.2,
+        "waited for the stream, then ran 20 cycles"
+    );
+    assert!(s.faults.is_empty(), "{:?}", s.fault_details);
+    assert_eq!(s.cycles, 20);
+    let l = Log::read(&log);
+    assert_eq!(l.col("hw.state")[0], 0.0, "running from the first cycle");
+    assert!(
+        (l.col("robot.z_c")[0] - 0.75).abs() < 1e-6,
+        "a measured pose in the first row"
+    );
 }
 
 #[test]

@@ -77,6 +77,9 @@ pub enum Fault {
     Simulation { detail: String },
     /// A sensor could not be set up (address, socket, no server).
     SensorSetup { detail: String },
+    /// A sensor gave no valid sample within `io.sensor_ready_timeout_s` of
+    /// the start: the loop never ran.
+    SensorsNotReady { detail: String },
     /// The control socket for live parameter changes could not be set up.
     ControlSocket { detail: String },
 }
@@ -112,8 +115,15 @@ impl Fault {
             Fault::Signal { .. } => "signal",
             Fault::Simulation { .. } => "simulation_error",
             Fault::SensorSetup { .. } => "sensor_setup",
+            Fault::SensorsNotReady { .. } => "sensors_not_ready",
             Fault::ControlSocket { .. } => "control_socket",
         }
+    }
+
+    /// Whether the fault says only "no new sample lately" (a stream's
+    /// watchdog), not what was wrong with one.
+    pub fn is_stale(&self) -> bool {
+        matches!(self, Fault::MocapStale { .. } | Fault::FtStale { .. })
     }
 
     /// Whether the encoders can still be trusted for a position hold.
@@ -192,6 +202,7 @@ impl fmt::Display for Fault {
             Fault::Controller { detail }
             | Fault::Simulation { detail }
             | Fault::SensorSetup { detail }
+            | Fault::SensorsNotReady { detail }
             | Fault::ControlSocket { detail } => {
                 write!(f, "{n}: {detail}")
             }

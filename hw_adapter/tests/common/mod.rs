@@ -181,6 +181,37 @@ pub const NPV: [f64; 4] = [28.4628, 28.4628, 28.4628, 246.6779];
 /// The loop period of the tests' robot configs (s).
 pub const PERIOD_S: f64 = 0.01;
 
+/// The sensor ages a loopback robot's config allows.
+///
+/// These tests run with SCHED_OTHER on a shared two-core machine that may be
+/// loaded (CI, parallel builds): a stall of the test process of tens of
+/// milliseconds is then a real overrun, and the adapter rightly reports it
+/// (a stream from a starved loopback server thread goes stale, a hosted
+/// controller misses its step deadline, the loop's heartbeat goes silent).
+/// Every loopback config therefore has the watchdog's longest timeout
+/// (`LOADED_WATCHDOG_S`; no test here is about that timeout, `failsafe.rs`
+/// covers the watchdog) and `hosted_config` the longest step deadline
+/// (`LOADED_STEP_DEADLINE_S`). Whatever fault still occurs is reported and
+/// fails the test: nothing is hidden.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Timing {
+    /// 50 ms sensor ages: for the tests of the sensor watchdogs themselves,
+    /// which must see a stall (or tolerate a gap) of a few cycles.
+    Strict,
+    /// Sensor ages of `LOADED_SENSOR_MAX_AGE_S`, for the tests of what
+    /// happens with sound sensors (an injected fault, parameter changes,
+    /// allocations, an FMU's outputs): the default.
+    Loaded,
+}
+
+/// `natnet.max_age_s` / `netft.max_age_s` of `Timing::Loaded` (s).
+pub const LOADED_SENSOR_MAX_AGE_S: f64 = 0.5;
+/// `watchdog.timeout_s` of every loopback config: the longest allowed (s).
+pub const LOADED_WATCHDOG_S: f64 = 0.1;
+/// `controller.step_deadline_s` of `hosted_config`: ten loop periods, the
+/// longest allowed (s).
+pub const LOADED_STEP_DEADLINE_S: f64 = 0.1;
+
 /// What the tests' robot configs (loopback sensors, stand-in cards) vary.
 pub struct RobotConfigText<'a> {
     pub natnet_port: u16,
@@ -264,14 +295,28 @@ hold_kd = [109.75, 109.75, 109.75, 17927.45]
 /// the controller given to the loop by the test (`hosted_config` points
 /// it at the real FMU).
 pub fn robot_config(natnet_port: u16, netft_port: u16, extra: &str) -> Config {
+    robot_config_timed(natnet_port, netft_port, Timing::Strict, extra)
+}
+
+/// `robot_config` with the sensor and watchdog limits of `timing`.
+pub fn robot_config_timed(
+    natnet_port: u16,
+    netft_port: u16,
+    timing: Timing,
+    extra: &str,
+) -> Config {
+    let extra = format!("[watchdog]\ntimeout_s = {LOADED_WATCHDOG_S}\n{extra}");
     let text = RobotConfigText {
         natnet_port,
         netft_port,
         fifo_priority: 0,
         controller: "fmu = \"unused-by-these-tests.fmu\"",
-        sensor_max_age_s: 0.05,
+        sensor_max_age_s: match timing {
+            Timing::Strict => 0.05,
+            Timing::Loaded => LOADED_SENSOR_MAX_AGE_S,
+        },
         max_sequence_gap: 10,
-        extra,
+        extra: &extra,
     }
     .text();
     let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR"));
@@ -430,9 +475,10 @@ pub fn dist(name: &str) -> PathBuf {
 pub fn hosted_config(cfg: &Config, extra: &str) -> Config {
     let text = std::fs::read_to_string(&cfg.source).unwrap().replace(
         "fmu = \"unused-by-these-tests.fmu\"",
-        // The shared test VM stalls processes for milliseconds at times.
+        // A stall of the test machine must not read as a hung controller
+        // (see `Timing::Loaded`).
         &format!(
-            "fmu = \"{}\"\nstep_deadline_s = 0.05",
+            "fmu = \"{}\"\nstep_deadline_s = {LOADED_STEP_DEADLINE_S}",
             dist("AdmittanceController.fmu").display()
         ),
     );
@@ -487,6 +533,11 @@ pub struct RigOptions {
     pub rdt: RdtScene,
     /// Appended to the robot config.
     pub extra_config: String,
+    /// The sensor and watchdog limits.
+    pub timing: Timing,
+    /// The NatNet server sends no frame until the test lets it
+    /// (`rig.natnet.set(|sc| sc.silent = false)`).
+    pub natnet_silent: bool,
 }
 
 impl Default for RigOptions {
@@ -495,12 +546,14 @@ impl Default for RigOptions {
             natnet_version: Version::new(4, 1),
             rdt: RdtScene::default(),
             extra_config: String::new(),
+            timing: Timing::Loaded,
+            natnet_silent: false,
         }
     }
 }
 
 /// Starts the loopback robot at the neutral pose [0, 0.75, 0, 0] (bodies 1
-/// and 2) and opens the robot backend on it once both streams have arrived.
+/// and 2) and opens the robot backend on it.
 /// The caller holds `daq_lock()`: the stand-in cards are reset here.
 pub fn loopback_robot(o: RigOptions) -> (Rig, Config, RobotIo) {
     let fake = Fake::open();
@@ -513,17 +566,22 @@ pub fn loopback_robot(o: RigOptions) -> (Rig, Config, RobotIo) {
         },
         NatNetScene {
             bodies: bodies_at([0.0, 0.75, 0.0, 0.0], 1, 2),
-            silent: false,
+            silent: o.natnet_silent,
             drop_every: 0,
             malformed: 0,
         },
     )
     .unwrap();
     let rdt = RdtServer::start(0, 1000.0, o.rdt).unwrap();
-    let cfg = robot_config(natnet.command_addr.port(), rdt.addr.port(), &o.extra_config);
+    let cfg = robot_config_timed(
+        natnet.command_addr.port(),
+        rdt.addr.port(),
+        o.timing,
+        &o.extra_config,
+    );
+    // The loop itself waits for the first frame and record before its
+    // first cycle (`io.sensor_ready_timeout_s`).
     let backend = RobotIo::open(&cfg).unwrap();
-    // Let both streams arrive before the first cycle.
-    std::thread::sleep(std::time::Duration::from_millis(60));
     (Rig { natnet, rdt, fake }, cfg, backend)
 }
 
