@@ -338,7 +338,11 @@ fn a_version_mismatch_is_a_named_malformed_fault_not_a_wrong_pose() {
     );
     drop(backend);
     for ch in 0..4 {
-        assert_eq!(rig.fake.ao_volts(ch), 0.0, "channel {ch} never energised");
+        // Zero volts on the 12-bit card: within one code of 0 V.
+        assert!(
+            rig.fake.ao_volts(ch).abs() <= 10.0 / 4095.0 + 1e-12,
+            "channel {ch} never energised"
+        );
     }
 }
 
