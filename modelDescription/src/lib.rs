@@ -22,7 +22,7 @@ pub use model_info::{
     Capabilities, DefaultExperiment, FmuDescription, LogCategory, ModelInfo,
     GENERATION_DATE_AND_TIME, GENERATION_TOOL, LOG_CALLS, LOG_CATEGORIES, LOG_ERROR, LOG_WARNING,
 };
-pub use units::{DisplayUnit, Unit};
+pub use units::{AxisQuantity, DisplayUnit, Unit};
 pub use validate::TIME_VALUE_REFERENCE;
 pub use variable::{Causality, Dependencies, Initial, Start, VarType, Variability, Variable};
 pub use xml::WriteError;

@@ -104,3 +104,39 @@ pub const NEWTON_METRE_SECOND_PER_RADIAN: Unit = unit("N.m.s/rad", 1, 2, -1, 0, 
 pub const KILOGRAM_METRE_SQUARED: Unit = unit("kg.m2", 1, 2, 0, 0, 0);
 /// A rate, 1/s.
 pub const PER_SECOND: Unit = unit("1/s", 0, 0, -1, 0, 0);
+
+/// A quantity along one generalized coordinate whose unit depends on whether
+/// the coordinate is a translation or a rotation: a pose's position and
+/// velocity, the conjugate force or moment, and the stiffness, damping and
+/// inertia of a mass-spring-damper on that coordinate. Rotations are shown
+/// in degrees.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum AxisQuantity {
+    Position,
+    Velocity,
+    Force,
+    Stiffness,
+    Damping,
+    Inertia,
+}
+
+impl AxisQuantity {
+    /// The unit and display unit on a translation (`rotation == false`) or
+    /// a rotation.
+    pub const fn unit(self, rotation: bool) -> (&'static Unit, Option<&'static str>) {
+        match (self, rotation) {
+            (AxisQuantity::Position, false) => (&METRE, None),
+            (AxisQuantity::Position, true) => (&RADIAN, Some(DEGREE.name)),
+            (AxisQuantity::Velocity, false) => (&METRE_PER_SECOND, None),
+            (AxisQuantity::Velocity, true) => (&RADIAN_PER_SECOND, Some(DEGREE_PER_SECOND.name)),
+            (AxisQuantity::Force, false) => (&NEWTON, None),
+            (AxisQuantity::Force, true) => (&NEWTON_METRE, None),
+            (AxisQuantity::Stiffness, false) => (&NEWTON_PER_METRE, None),
+            (AxisQuantity::Stiffness, true) => (&NEWTON_METRE_PER_RADIAN, None),
+            (AxisQuantity::Damping, false) => (&NEWTON_SECOND_PER_METRE, None),
+            (AxisQuantity::Damping, true) => (&NEWTON_METRE_SECOND_PER_RADIAN, None),
+            (AxisQuantity::Inertia, false) => (&KILOGRAM, None),
+            (AxisQuantity::Inertia, true) => (&KILOGRAM_METRE_SQUARED, None),
+        }
+    }
+}

@@ -1,7 +1,7 @@
 //! One model variable: everything the XML writers, the C-API dispatch and the
 //! documentation need to know about it.
 
-use crate::units::Unit;
+use crate::units::{AxisQuantity, Unit};
 
 /// The value type. FMI 2.0 names are `Real`, `Integer`, `Boolean`; FMI 3.0
 /// names are `Float64`, `Int32`, `Boolean`. The storage types are the same.
@@ -198,6 +198,15 @@ impl Variable {
     pub fn unit_displayed(mut self, unit: &'static Unit, display: &'static str) -> Self {
         self.unit = Some(unit);
         self.display_unit = Some(display);
+        self
+    }
+
+    /// The unit (and display unit) of `quantity` on a translation
+    /// (`rotation == false`) or a rotation: see [`AxisQuantity::unit`].
+    pub fn axis_unit(mut self, quantity: AxisQuantity, rotation: bool) -> Self {
+        let (unit, display) = quantity.unit(rotation);
+        self.unit = Some(unit);
+        self.display_unit = display;
         self
     }
 

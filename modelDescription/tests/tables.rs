@@ -54,6 +54,34 @@ fn degree_factor_is_180_over_pi() {
     assert_eq!(units::DEGREE_UNIT.factor, std::f64::consts::PI / 180.0);
 }
 
+/// On a rotation each quantity's unit is the translation's times
+/// `m^dm rad^drad` (m -> rad, N -> N.m, N/m -> N.m/rad, kg -> kg.m2, ...),
+/// and every display unit is one its unit declares.
+#[test]
+fn axis_quantities_differ_between_translation_and_rotation_as_mechanics_says() {
+    use units::AxisQuantity::*;
+    for (q, dm, drad) in [
+        (Position, -1, 1),
+        (Velocity, -1, 1),
+        (Force, 1, 0),
+        (Stiffness, 2, -1),
+        (Damping, 2, -1),
+        (Inertia, 2, 0),
+    ] {
+        let (t, t_display) = q.unit(false);
+        let (r, r_display) = q.unit(true);
+        assert_eq!((t.kg, t.s, t.a, t.rad), (r.kg, r.s, r.a, 0), "{q:?}");
+        assert_eq!((r.m - t.m, r.rad - t.rad), (dm, drad), "{q:?}");
+        for (u, d) in [(t, t_display), (r, r_display)] {
+            if let Some(d) = d {
+                assert!(u.display_units.iter().any(|du| du.name == d), "{q:?}: {d}");
+            }
+        }
+    }
+    assert_eq!(Position.unit(true).1, Some("deg"));
+    assert_eq!(Velocity.unit(true).1, Some("deg/s"));
+}
+
 #[test]
 fn guid_is_deterministic_and_follows_the_content() {
     let a = table::description();

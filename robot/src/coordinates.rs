@@ -34,6 +34,13 @@ pub const POSE_AXES: [&str; 4] = ["x", "z", "theta", "psi"];
 /// Names of the wrench components on the platform, conjugate to the pose
 /// coordinates: `[Fx, Fz, My, Mz]` (N, N, N·m, N·m).
 pub const WRENCH_AXES: [&str; 4] = ["Fx", "Fz", "My", "Mz"];
+/// Whether pose axis `axis` (an index into [`POSE_AXES`]) is a rotation:
+/// `x`, `z` are translations (m), `theta`, `psi` rotations (rad); the
+/// conjugate wrench components (see [`WRENCH_AXES`]) are forces on the
+/// first two and moments on the last two.
+pub const fn is_rotation(axis: usize) -> bool {
+    axis >= 2
+}
 /// Names of the 11 geometry parameters, in the spec's order of `RParam`
 /// (and of [`crate::RParam::from_array`]).
 pub const GEOMETRY_NAMES: [&str; 11] = [

@@ -22,7 +22,9 @@ mod report;
 
 mod coordinates;
 
-pub use coordinates::{JointRange, Joints, Pose, GEOMETRY_NAMES, POSE_AXES, WRENCH_AXES};
+pub use coordinates::{
+    is_rotation, JointRange, Joints, Pose, GEOMETRY_NAMES, POSE_AXES, WRENCH_AXES,
+};
 
 pub use ad::{Dual4, Jet2, Real};
 #[doc(hidden)]

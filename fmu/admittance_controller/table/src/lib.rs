@@ -14,7 +14,7 @@
 
 use controller::anti_chatter::MAX_BAND_DEG;
 use controller::names::SELECTED_NAMES;
-use controller::robot::{Pose, Robot};
+use controller::robot::{is_rotation, Pose, Robot};
 use controller::wrench::{
     BIAS_NAMES, COM_NAMES, CUTOFF_NAMES, MAX_MASS, MAX_OFFSET, SENSOR_ANGLE_NAMES,
     SENSOR_ORIGIN_NAMES,
@@ -22,11 +22,10 @@ use controller::wrench::{
 use controller::{Params, INPUT_NAMES};
 
 use model_description::units::{
-    DEGREE_UNIT, KILOGRAM, KILOGRAM_METRE_SQUARED, METRE, METRE_PER_SECOND, NEWTON, NEWTON_METRE,
-    NEWTON_METRE_PER_RADIAN, NEWTON_METRE_SECOND_PER_RADIAN, NEWTON_PER_METRE, NEWTON_PER_VOLT,
-    NEWTON_SECOND_PER_METRE, PER_SECOND, RADIAN, SECOND, VOLT,
+    DEGREE_UNIT, KILOGRAM, METRE, METRE_PER_SECOND, NEWTON, NEWTON_METRE, NEWTON_PER_METRE,
+    NEWTON_PER_VOLT, NEWTON_SECOND_PER_METRE, PER_SECOND, RADIAN, SECOND, VOLT,
 };
-use model_description::Variable;
+use model_description::{AxisQuantity, Variable};
 use model_description::{Capabilities, DefaultExperiment, FmuDescription, ModelInfo};
 
 /// The neutral pose of the spec, start value of the pose inputs.
@@ -47,31 +46,21 @@ fn neutral_lengths() -> [f64; 4] {
 }
 
 fn pose_input(name: &'static str, desc: &'static str, axis: usize) -> Variable {
-    let v = Variable::real(name, desc)
+    Variable::real(name, desc)
         .input()
-        .start_real(NEUTRAL_POSE[axis]);
-    if axis < 2 {
-        v.unit(&METRE)
-    } else {
-        v.unit_displayed(&RADIAN, "deg")
-    }
+        .start_real(NEUTRAL_POSE[axis])
+        .axis_unit(AxisQuantity::Position, is_rotation(axis))
 }
 
 fn wrench(v: Variable, axis: usize) -> Variable {
-    if axis < 2 {
-        v.unit(&NEWTON)
-    } else {
-        v.unit(&NEWTON_METRE)
-    }
+    v.axis_unit(AxisQuantity::Force, is_rotation(axis))
 }
 
 fn pose_output(name: &'static str, desc: &'static str, axis: usize) -> Variable {
-    let v = Variable::real(name, desc).output().discrete();
-    if axis < 2 {
-        v.unit(&METRE)
-    } else {
-        v.unit_displayed(&RADIAN, "deg")
-    }
+    Variable::real(name, desc)
+        .output()
+        .discrete()
+        .axis_unit(AxisQuantity::Position, is_rotation(axis))
 }
 
 fn length_output(name: &'static str, desc: &'static str) -> Variable {
@@ -86,39 +75,27 @@ fn omega_output(name: &'static str, desc: &'static str) -> Variable {
 }
 
 fn adm_m(name: &'static str, desc: &'static str, axis: usize) -> Variable {
-    let v = Variable::real(name, desc)
+    Variable::real(name, desc)
         .tunable()
         .start_real(defaults().tunable.admittance.m[axis])
-        .min(0.0);
-    if axis < 2 {
-        v.unit(&KILOGRAM)
-    } else {
-        v.unit(&KILOGRAM_METRE_SQUARED)
-    }
+        .min(0.0)
+        .axis_unit(AxisQuantity::Inertia, is_rotation(axis))
 }
 
 fn adm_c(name: &'static str, desc: &'static str, axis: usize) -> Variable {
-    let v = Variable::real(name, desc)
+    Variable::real(name, desc)
         .tunable()
         .start_real(defaults().tunable.admittance.c[axis])
-        .min(0.0);
-    if axis < 2 {
-        v.unit(&NEWTON_SECOND_PER_METRE)
-    } else {
-        v.unit(&NEWTON_METRE_SECOND_PER_RADIAN)
-    }
+        .min(0.0)
+        .axis_unit(AxisQuantity::Damping, is_rotation(axis))
 }
 
 fn adm_k(name: &'static str, desc: &'static str, axis: usize) -> Variable {
-    let v = Variable::real(name, desc)
+    Variable::real(name, desc)
         .tunable()
         .start_real(defaults().tunable.admittance.k[axis])
-        .min(0.0);
-    if axis < 2 {
-        v.unit(&NEWTON_PER_METRE)
-    } else {
-        v.unit(&NEWTON_METRE_PER_RADIAN)
-    }
+        .min(0.0)
+        .axis_unit(AxisQuantity::Stiffness, is_rotation(axis))
 }
 
 fn geometry_length(name: &'static str, desc: &'static str, value: f64) -> Variable {

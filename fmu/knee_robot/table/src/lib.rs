@@ -8,13 +8,14 @@
 //! Value references: inputs 1..8, outputs 101.., parameters 201.. (all
 //! fixed: settable before initialization only).
 
+use plant::robot::is_rotation;
 use plant::KneeRobotParams;
 
 use model_description::units::{
     DEGREE_UNIT, KILOGRAM, METRE, METRE_PER_SECOND, NEWTON, NEWTON_METRE, NEWTON_PER_METRE,
-    NEWTON_SECOND_PER_METRE, PER_SECOND, RADIAN, RADIAN_PER_SECOND, SECOND,
+    NEWTON_SECOND_PER_METRE, PER_SECOND, RADIAN, SECOND,
 };
-use model_description::Variable;
+use model_description::{AxisQuantity, Variable};
 use model_description::{Capabilities, DefaultExperiment, FmuDescription, ModelInfo};
 
 fn defaults() -> KneeRobotParams {
@@ -22,21 +23,15 @@ fn defaults() -> KneeRobotParams {
 }
 
 fn pose_output(name: &'static str, desc: &'static str, axis: usize) -> Variable {
-    let v = Variable::real(name, desc).output();
-    if axis < 2 {
-        v.unit(&METRE)
-    } else {
-        v.unit_displayed(&RADIAN, "deg")
-    }
+    Variable::real(name, desc)
+        .output()
+        .axis_unit(AxisQuantity::Position, is_rotation(axis))
 }
 
 fn velocity_output(name: &'static str, desc: &'static str, axis: usize) -> Variable {
-    let v = Variable::real(name, desc).output();
-    if axis < 2 {
-        v.unit(&METRE_PER_SECOND)
-    } else {
-        v.unit_displayed(&RADIAN_PER_SECOND, "deg/s")
-    }
+    Variable::real(name, desc)
+        .output()
+        .axis_unit(AxisQuantity::Velocity, is_rotation(axis))
 }
 
 fn sampled_pose(name: &'static str, desc: &'static str, axis: usize) -> Variable {
@@ -44,32 +39,24 @@ fn sampled_pose(name: &'static str, desc: &'static str, axis: usize) -> Variable
 }
 
 fn wrench_input(name: &'static str, desc: &'static str, axis: usize) -> Variable {
-    let v = Variable::real(name, desc).input().start_real(0.0);
-    if axis < 2 {
-        v.unit(&NEWTON)
-    } else {
-        v.unit(&NEWTON_METRE)
-    }
+    Variable::real(name, desc)
+        .input()
+        .start_real(0.0)
+        .axis_unit(AxisQuantity::Force, is_rotation(axis))
 }
 
 fn wrench_output(name: &'static str, desc: &'static str, axis: usize) -> Variable {
-    let v = Variable::real(name, desc).output().discrete();
-    if axis < 2 {
-        v.unit(&NEWTON)
-    } else {
-        v.unit(&NEWTON_METRE)
-    }
+    Variable::real(name, desc)
+        .output()
+        .discrete()
+        .axis_unit(AxisQuantity::Force, is_rotation(axis))
 }
 
 fn start_pose(name: &'static str, desc: &'static str, axis: usize) -> Variable {
-    let v = Variable::real(name, desc)
+    Variable::real(name, desc)
         .fixed()
-        .start_real(defaults().start[axis]);
-    if axis < 2 {
-        v.unit(&METRE)
-    } else {
-        v.unit_displayed(&RADIAN, "deg")
-    }
+        .start_real(defaults().start[axis])
+        .axis_unit(AxisQuantity::Position, is_rotation(axis))
 }
 
 fn fixed_real(
@@ -137,12 +124,11 @@ fn encoder_resolution(name: &'static str, desc: &'static str, i: usize) -> Varia
 }
 
 fn ft_value(name: &'static str, desc: &'static str, value: f64, axis: usize) -> Variable {
-    fixed_real(
-        name,
-        desc,
-        value,
-        if axis < 2 { &NEWTON } else { &NEWTON_METRE },
-    )
+    Variable::real(name, desc)
+        .fixed()
+        .start_real(value)
+        .min(0.0)
+        .axis_unit(AxisQuantity::Force, is_rotation(axis))
 }
 
 fn ft_resolution(name: &'static str, desc: &'static str, axis: usize) -> Variable {

@@ -7,14 +7,11 @@
 //!
 //! Value references: inputs 1..8, outputs 101.., parameters 201.. (fixed).
 
+use plant::robot::is_rotation;
 use plant::{Effort, LegParams, Push};
 
-use model_description::units::{
-    KILOGRAM, METRE, METRE_PER_SECOND, NEWTON, NEWTON_METRE, NEWTON_METRE_PER_RADIAN,
-    NEWTON_METRE_SECOND_PER_RADIAN, NEWTON_PER_METRE, NEWTON_SECOND_PER_METRE, RADIAN,
-    RADIAN_PER_SECOND, SECOND,
-};
-use model_description::Variable;
+use model_description::units::{KILOGRAM, METRE, SECOND};
+use model_description::{AxisQuantity, Variable};
 use model_description::{Capabilities, DefaultExperiment, FmuDescription, ModelInfo};
 
 /// Push slots of the FMU.
@@ -40,67 +37,47 @@ fn default_push_count() -> i32 {
 }
 
 fn pose_input(name: &'static str, desc: &'static str, axis: usize) -> Variable {
-    let v = Variable::real(name, desc)
+    Variable::real(name, desc)
         .input()
-        .start_real(defaults().rest[axis]);
-    if axis < 2 {
-        v.unit(&METRE)
-    } else {
-        v.unit_displayed(&RADIAN, "deg")
-    }
+        .start_real(defaults().rest[axis])
+        .axis_unit(AxisQuantity::Position, is_rotation(axis))
 }
 
 fn velocity_input(name: &'static str, desc: &'static str, axis: usize) -> Variable {
-    let v = Variable::real(name, desc).input().start_real(0.0);
-    if axis < 2 {
-        v.unit(&METRE_PER_SECOND)
-    } else {
-        v.unit_displayed(&RADIAN_PER_SECOND, "deg/s")
-    }
+    Variable::real(name, desc)
+        .input()
+        .start_real(0.0)
+        .axis_unit(AxisQuantity::Velocity, is_rotation(axis))
 }
 
 fn wrench_output(name: &'static str, desc: &'static str, axis: usize) -> Variable {
-    let v = Variable::real(name, desc).output().discrete();
-    if axis < 2 {
-        v.unit(&NEWTON)
-    } else {
-        v.unit(&NEWTON_METRE)
-    }
+    Variable::real(name, desc)
+        .output()
+        .discrete()
+        .axis_unit(AxisQuantity::Force, is_rotation(axis))
 }
 
 fn rest(name: &'static str, desc: &'static str, axis: usize) -> Variable {
-    let v = Variable::real(name, desc)
+    Variable::real(name, desc)
         .fixed()
-        .start_real(defaults().rest[axis]);
-    if axis < 2 {
-        v.unit(&METRE)
-    } else {
-        v.unit_displayed(&RADIAN, "deg")
-    }
+        .start_real(defaults().rest[axis])
+        .axis_unit(AxisQuantity::Position, is_rotation(axis))
 }
 
 fn stiffness(name: &'static str, desc: &'static str, axis: usize) -> Variable {
-    let v = Variable::real(name, desc)
+    Variable::real(name, desc)
         .fixed()
         .start_real(defaults().stiffness[axis])
-        .min(0.0);
-    if axis < 2 {
-        v.unit(&NEWTON_PER_METRE)
-    } else {
-        v.unit(&NEWTON_METRE_PER_RADIAN)
-    }
+        .min(0.0)
+        .axis_unit(AxisQuantity::Stiffness, is_rotation(axis))
 }
 
 fn damping(name: &'static str, desc: &'static str, axis: usize) -> Variable {
-    let v = Variable::real(name, desc)
+    Variable::real(name, desc)
         .fixed()
         .start_real(defaults().damping[axis])
-        .min(0.0);
-    if axis < 2 {
-        v.unit(&NEWTON_SECOND_PER_METRE)
-    } else {
-        v.unit(&NEWTON_METRE_SECOND_PER_RADIAN)
-    }
+        .min(0.0)
+        .axis_unit(AxisQuantity::Damping, is_rotation(axis))
 }
 
 fn push_time(name: &'static str, desc: &'static str, k: usize, field: usize) -> Variable {
@@ -114,14 +91,10 @@ fn push_time(name: &'static str, desc: &'static str, k: usize, field: usize) -> 
 }
 
 fn push_amplitude(name: &'static str, desc: &'static str, k: usize, axis: usize) -> Variable {
-    let v = Variable::real(name, desc)
+    Variable::real(name, desc)
         .fixed()
-        .start_real(default_push(k).amplitude[axis]);
-    if axis < 2 {
-        v.unit(&NEWTON)
-    } else {
-        v.unit(&NEWTON_METRE)
-    }
+        .start_real(default_push(k).amplitude[axis])
+        .axis_unit(AxisQuantity::Force, is_rotation(axis))
 }
 
 model_description::variable_table! {
