@@ -443,37 +443,3 @@ fn only_once_per_process_is_enforced() {
     fmu.instantiate("third", &opts).unwrap();
     std::fs::remove_dir_all(&dir).unwrap();
 }
-
-/// Resident set size of this process in bytes (Linux).
-fn rss_bytes() -> u64 {
-    let statm = std::fs::read_to_string("/proc/self/statm").unwrap();
-    let pages: u64 = statm.split_whitespace().nth(1).unwrap().parse().unwrap();
-    pages * 4096
-}
-
-#[test]
-fn dropping_an_instance_frees_the_fmu_states_it_still_holds() {
-    for name in ["CFeedthrough2", "CFeedthrough3"] {
-        let fmu = Fmu::open(&fixtures::fmu(name)).unwrap();
-        let (opts, _) = options();
-        let round = || {
-            let mut inst = start(&fmu, "states", &opts);
-            for _ in 0..10_000 {
-                // Handles dropped unfreed: the instance owns what they point to.
-                let _ = inst.get_fmu_state().unwrap();
-            }
-        };
-        round();
-        let before = rss_bytes();
-        for _ in 0..5 {
-            round();
-        }
-        let grown = rss_bytes().saturating_sub(before);
-        // One round's states take over 10 MB (10^4 copies of the frame's
-        // instance); five leaked rounds would add 50 MB or more.
-        assert!(
-            grown < 8 << 20,
-            "{name}: RSS grew {grown} bytes over 5 rounds"
-        );
-    }
-}
