@@ -43,6 +43,15 @@ def fmu_path(standard, name):
     return path
 
 
+# FMPy's native logger proxy (`fmpy.logging.addLoggerProxy`) keeps the Python
+# logger it forwards to in one process-wide variable: the last callbacks
+# registered win, for every FMI 2 instance FMPy creates afterwards, its own
+# default callbacks included. A capture's logger must therefore outlive the
+# capture, or the next FMU that logs through FMPy calls a freed closure (an
+# abort in libffi). Every logger registered here stays alive for the process.
+_REGISTERED_LOGGERS = []
+
+
 class LogCapture:
     """Collects (status, category, message) of one instance's log callback."""
 
@@ -64,6 +73,7 @@ class LogCapture:
         # FMPy's native proxy formats the variadic arguments (ctypes cannot).
         addLoggerProxy(ctypes.byref(cb))
         self._cb = cb
+        _REGISTERED_LOGGERS.append(self._logger)
         return cb
 
     def fmi3_logger(self):
