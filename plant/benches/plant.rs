@@ -23,9 +23,10 @@ use robot::{Joints, Pose, Robot, Vector4};
 
 /// 60 s of the plant at 1 ms communication steps under a PD+G law at
 /// 100 Hz on the true state (a stand-in for the controller, whose cost is
-/// counted: one tau_g per 10 ms), the leg as given. Returns the wall time.
+/// counted: one tau_g per 10 ms, from a dynamics model built once, as the
+/// controller holds it), the leg as given. Returns the wall time.
 fn closed_loop_wall(p: &KneeRobotParams, leg: &LegParams) -> f64 {
-    let robot = p.robot.clone();
+    let gravity = p.robot.dynamics_model();
     let leg = PatientLeg::new(leg.clone()).unwrap();
     let kp = Joints::new(27394.2, 27394.2, 27394.2, 255168.2);
     let kd = Joints::new(109.75, 109.75, 109.75, 17927.45);
@@ -40,7 +41,7 @@ fn closed_loop_wall(p: &KneeRobotParams, leg: &LegParams) -> f64 {
             let o = *plant.outputs();
             let tau = Joints::from(
                 kp.component_mul(&(q0 - o.q_c)) - kd.component_mul(&((o.q_c - prev_q) / 0.01)),
-            ) + robot.gravity_forces(&o.x_c).unwrap();
+            ) + gravity.gravity_forces(&o.x_c).unwrap();
             prev_q = o.q_c;
             for _ in 0..10 {
                 let s = plant.state();
