@@ -21,8 +21,9 @@ use crate::config::SafetyConfig;
 pub enum Gravity {
     /// Fixed actuator forces (N), from the configuration.
     Fixed([f64; 4]),
-    /// The robot model: tau_g = J^-T dV/dX at the FK pose of the held lengths.
-    Model(Box<robot::Robot>),
+    /// The robot model: tau_g = J^-T dV/dX at the FK pose of the held lengths,
+    /// with the closed-form dynamics built once (not per held cycle).
+    Model(Box<(robot::Robot, robot::DynamicsModel)>),
 }
 
 impl Gravity {
@@ -40,7 +41,8 @@ impl Gravity {
             "earlier" => robot::Robot::earlier(),
             path => robot::Robot::from_toml_file(&resolve(path))?,
         };
-        Ok(Gravity::Model(Box::new(r)))
+        let dynamics = r.dynamics_model();
+        Ok(Gravity::Model(Box::new((r, dynamics))))
     }
 
     /// Actuator forces holding the robot still at lengths `q`, with `guess`
@@ -49,11 +51,12 @@ impl Gravity {
     fn forces(&self, q: [f64; 4], guess: [f64; 4]) -> Option<[f64; 4]> {
         match self {
             Gravity::Fixed(g) => Some(*g),
-            Gravity::Model(r) => {
+            Gravity::Model(model) => {
+                let (r, dynamics) = &**model;
                 let fk = r
                     .fk(&robot::Joints::from(q), &robot::Pose::from(guess))
                     .ok()?;
-                let t = r.gravity_forces(&fk.x).ok()?.to_array();
+                let t = dynamics.gravity_forces(&fk.x).ok()?.to_array();
                 t.iter().all(|v| v.is_finite()).then_some(t)
             }
         }
